@@ -1,0 +1,240 @@
+"""Assemble the second-order model from its components (thesis Ch. 3 and 6).
+
+Components, each added once:
+
+* carbody inertia — Eqs. 3.3.1–3.3.3 (LMO: φ_c ≡ 0);
+* secondary lateral spring/damper per truck — Eq. 3.4.1, acting on the
+  relative displacement y_b − y_cb with y_cb = y_c ± Lφ_c (Eq. 3.7.1);
+* secondary yaw — Eq. 3.4.2 (K-B parallel) or Eq. 3.4.3 (K-B series, through a
+  massless junction node φ_s with T_b = −K_b(φ_b − φ_s));
+* truck creep and gravitational stiffness — Eq. 3.5.14 (RC) and Eq. 3.5.18
+  (RIW, i.e. k_s → k², α → 0, Eqs. 3.5.19–3.5.20);
+* actuators F_bc, T_bc between truck and carbody, and the general 18-gain
+  controller of Eqs. 6.2.1–6.2.2, which modifies M, C and K.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .control_law import GAIN_TERMS, gain_vector, GAIN_NAMES
+from .errors import ModelError
+from .model import Output, SecondOrderModel
+from .params import VehicleParams
+
+CARBODIES = ("lmo", "rpb")
+TRUCKS = ("rc", "riw")
+YAW_SECONDARIES = ("parallel", "series")
+
+
+def _choice(name, value, allowed):
+    if not isinstance(value, str) or value.lower() not in allowed:
+        raise ModelError(f"{name}={value!r}: expected one of {list(allowed)}")
+    return value.lower()
+
+
+def assemble(params: VehicleParams, carbody: str = "lmo", truck: str = "rc",
+             yaw_secondary: str = "parallel", gains=None) -> SecondOrderModel:
+    """Second-order model of one vehicle configuration (speed-independent).
+
+    Parameters
+    ----------
+    params : VehicleParams
+    carbody : {'lmo', 'rpb'}
+        Lateral-mass-only carbody with one truck, or rigid plane body with two.
+    truck : {'rc', 'riw'}
+        Rigid conventional (rigid axles) or independently rotating wheels.
+    yaw_secondary : {'parallel', 'series'}
+        K-B-parallel (Eq. 3.4.2) or K-B-series (Eq. 3.4.3) yaw secondary.  The
+        thesis builds RPB only with the parallel one; series is supported here
+        by the same components (one junction node per truck).
+    gains : mapping of D1…D18 (SI) or None
+        General controller of Eqs. 6.2.1–6.2.2.  For LMO the carbody-yaw gains
+        D8, D10, D12, D16–D18 have nothing to act on (φ_c ≡ 0).
+    """
+    if not isinstance(params, VehicleParams):
+        raise ModelError(f"params: expected VehicleParams, got {type(params).__name__}")
+    carbody = _choice("carbody", carbody, CARBODIES)
+    truck = _choice("truck", truck, TRUCKS)
+    yaw_secondary = _choice("yaw_secondary", yaw_secondary, YAW_SECONDARIES)
+    if yaw_secondary == "series" and params.B_b <= 0:
+        raise ModelError(
+            f"yaw_secondary='series' needs B_b > 0 (got B_b = {params.B_b!r} N*m*s): "
+            "a series spring-damper with no damper transmits no torque"
+        )
+    D = dict(zip(GAIN_NAMES, gain_vector(gains)))
+    p = params
+    n_trucks = 1 if carbody == "lmo" else 2
+    sfx = [""] if n_trucks == 1 else ["1", "2"]
+
+    dofs, vels = ["y_c"], ["v_c"]
+    if carbody == "rpb":
+        dofs += ["phi_c"]
+        vels += ["omega_c"]
+    for s in sfx:
+        dofs += [f"y_b{s}", f"phi_b{s}"]
+        vels += [f"v_b{s}", f"omega_b{s}"]
+    if yaw_secondary == "series":
+        for s in sfx:
+            dofs.append(f"phi_s{s}")
+            vels.append(f"omega_s{s}")
+    n = len(dofs)
+    idx = {d: i for i, d in enumerate(dofs)}
+
+    def e(name):
+        v = np.zeros(n)
+        if name in idx:
+            v[idx[name]] = 1.0
+        return v
+
+    rail = []
+    offsets = []
+    for j, s in enumerate(sfx):
+        rail += [f"w_f{s}", f"w_r{s}"]
+        offsets += [2.0 * p.L * j, 2.0 * p.L * j + p.wheelbase]
+    nw = len(rail)
+    actuators = [f"F_bc{s}" for s in sfx] + [f"T_bc{s}" for s in sfx]
+
+    M = np.zeros((n, n))
+    C0 = np.zeros((n, n))
+    C1 = np.zeros((n, n))
+    K = np.zeros((n, n))
+    F0 = np.zeros((n, nw))
+    F1 = np.zeros((n, nw))
+    G = np.zeros((n, len(actuators)))
+
+    # carbody inertia (Eqs. 3.3.1-3.3.3)
+    if carbody == "lmo":
+        M[idx["y_c"], idx["y_c"]] = p.m_c
+    else:
+        M[idx["y_c"], idx["y_c"]] = 2.0 * p.m_c
+        M[idx["phi_c"], idx["phi_c"]] = p.I_c
+
+    k_s = p.k_s(truck)
+    alpha = p.alpha if truck == "rc" else 0.0
+    kh = p.k * p.h
+    c_lat = 4.0 * p.f                    # × 1/V: lateral creep damping
+    c_yaw = 4.0 * p.f * p.h**2 * k_s     # × 1/V: yaw creep damping
+    k_cross = 4.0 * p.f * p.h * alpha / p.r_0
+
+    sensors = {}
+    for j, s in enumerate(sfx):
+        side = 1.0 if j == 0 else -1.0
+        yb, pb = e(f"y_b{s}"), e(f"phi_b{s}")
+        ycb = e("y_c") + side * p.L * e("phi_c")          # Eq. 3.7.1 (LMO: y_cb = y_c)
+        phic = e("phi_c")
+        sensors[s] = {"y_b": yb, "y_cb": ycb, "phi_b": pb, "phi_c": phic}
+        r_lat = yb - ycb                                   # relative lateral displacement
+        r_yaw = pb - phic                                  # relative yaw
+        # secondary lateral (Eq. 3.4.1): generalized force = F_b * r_lat
+        K += p.K_c * np.outer(r_lat, r_lat)
+        C0 += p.B_c * np.outer(r_lat, r_lat)
+        # secondary yaw
+        if yaw_secondary == "parallel":                    # Eq. 3.4.2
+            K += p.K_b * np.outer(r_yaw, r_yaw)
+            C0 += p.B_b * np.outer(r_yaw, r_yaw)
+        else:                                              # Eq. 3.4.3 via junction node
+            ps = e(f"phi_s{s}")
+            K += p.K_b * np.outer(pb - ps, pb - ps)
+            C0 += p.B_b * np.outer(ps - phic, ps - phic)
+        # truck inertia, creep and gravity (Eqs. 3.5.14 / 3.5.18)
+        iy, ip = idx[f"y_b{s}"], idx[f"phi_b{s}"]
+        M[iy, iy] = p.m_b
+        M[ip, ip] = p.I_b
+        C1[iy, iy] += c_lat
+        K[iy, iy] += 4.0 * p.K_L
+        K[iy, ip] += -4.0 * p.f
+        C1[ip, ip] += c_yaw
+        K[ip, iy] += k_cross
+        K[ip, ip] += 4.0 * p.K_L * kh**2
+        jf, jr = 2 * j, 2 * j + 1
+        F0[iy, [jf, jr]] += 2.0 * p.K_L
+        F1[iy, [jf, jr]] += 2.0 * p.f
+        F0[ip, jf] += 0.5 * k_cross + 2.0 * p.K_L * kh
+        F0[ip, jr] += 0.5 * k_cross - 2.0 * p.K_L * kh
+        F1[ip, jf] += 2.0 * p.f * kh
+        F1[ip, jr] += -2.0 * p.f * kh
+        # actuators, massless: reaction on the carbody at the attachment point
+        G[:, actuators.index(f"F_bc{s}")] = r_lat
+        G[:, actuators.index(f"T_bc{s}")] = r_yaw
+
+    # general controller (Eqs. 6.2.1-6.2.2): u = Σ_d U_d q^(d), moved to the left side
+    U = [np.zeros((len(actuators), n)) for _ in range(3)]
+    for name, (act, order, signal, sign) in GAIN_TERMS.items():
+        if D[name] == 0.0:
+            continue
+        for s in sfx:
+            row = actuators.index(("F_bc" if act == "F" else "T_bc") + s)
+            U[order][row] += sign * D[name] * sensors[s][signal]
+    K = K - G @ U[0]
+    C0 = C0 - G @ U[1]
+    M = M - G @ U[2]
+
+    massless = np.array([d.startswith("phi_s") for d in dofs])
+    outputs = _outputs(p, carbody, sfx, dofs, rail, sensors, e)
+    model = SecondOrderModel(
+        config={"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary,
+                "gains": {k: v for k, v in D.items() if v != 0.0}},
+        params=p, dofs=tuple(dofs), velocity_names=tuple(vels), massless=massless,
+        M=M, C0=C0, C1=C1, K=K, F0=F0, F1=F1, G=G,
+        rail_inputs=tuple(rail), axle_offsets=np.array(offsets), actuators=tuple(actuators),
+        outputs=outputs,
+    )
+    model.check_mass_matrix()
+    return model
+
+
+def carbody_point_output(model_or_params, rho: float, *, carbody: str = "rpb",
+                         dofs=None, n_rail=None, name=None) -> Output:
+    """Carbody lateral acceleration at x = ρ·L from the centre (ρ=+1 front truck), m/s² (Eq. 9.1.3)."""
+    if isinstance(model_or_params, SecondOrderModel):
+        m = model_or_params
+        p, carbody, dofs, n_rail = m.params, m.config["carbody"], m.dofs, len(m.rail_inputs)
+    else:
+        p = model_or_params
+    if not np.isfinite(rho):
+        raise ModelError(f"rho = {rho!r}: must be finite")
+    n = len(dofs)
+    a = np.zeros(n)
+    a[dofs.index("y_c")] = 1.0
+    if carbody == "rpb":
+        a[dofs.index("phi_c")] = rho * p.L
+    z = np.zeros(n)
+    return Output(name or f"a_c@{rho:g}", "m/s**2",
+                  f"carbody lateral acceleration at {rho:g}·L from the centre",
+                  z, z, a, np.zeros(n_rail))
+
+
+def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
+    n, nw = len(dofs), len(rail)
+    z, zw = np.zeros(n), np.zeros(nw)
+    out = {}
+
+    def add(name, unit, desc, q=z, v=z, a=z, w=zw):
+        out[name] = Output(name, unit, desc, q, v, a, w)
+
+    add("y_c", "m", "carbody lateral displacement at the centre", q=e("y_c"))
+    add("a_c", "m/s**2", "carbody lateral acceleration at the centre", a=e("y_c"))
+    if carbody == "rpb":
+        add("phi_c", "rad", "carbody yaw angle", q=e("phi_c"))
+        for s, rho in (("1", 1.0), ("2", -1.0)):
+            o = carbody_point_output(p, rho, carbody="rpb", dofs=list(dofs), n_rail=nw,
+                                     name=f"a_c{s}")
+            out[o.name] = Output(o.name, o.unit,
+                                 f"carbody lateral acceleration at the {'front' if s == '1' else 'rear'} "
+                                 "truck attachment point", o.q_row, o.v_row, o.a_row, o.w_row)
+    for j, s in enumerate(sfx):
+        sen = sensors[s]
+        where = "" if not s else (" (front truck)" if s == "1" else " (rear truck)")
+        add(f"y_b{s}", "m", "truck lateral displacement" + where, q=sen["y_b"])
+        add(f"phi_b{s}", "rad", "truck yaw angle" + where, q=sen["phi_b"])
+        w = zw.copy()
+        w[[2 * j, 2 * j + 1]] = -0.5
+        add(f"te{s}", "m", "tracking error: truck centre minus mean rail under its axles (Eq. 4.4.3)"
+            + where, q=sen["y_b"], w=w)
+        r = sen["y_b"] - sen["y_cb"]
+        add(f"dy_rel{s}", "m", "truck minus carbody attachment point, lateral" + where, q=r)
+        add(f"dv_rel{s}", "m/s", "relative lateral velocity" + where, v=r)
+        add(f"da_rel{s}", "m/s**2", "relative lateral acceleration" + where, a=r)
+        add(f"dphi_rel{s}", "rad", "truck minus carbody yaw" + where, q=sen["phi_b"] - sen["phi_c"])
+        add(f"domega_rel{s}", "rad/s", "relative yaw rate" + where, v=sen["phi_b"] - sen["phi_c"])
+    return out

@@ -1,0 +1,58 @@
+"""Vehicle parameters from a mapping or a TOML table, each value with its unit."""
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+
+from .errors import ParameterError
+from .params import VehicleParams, field_names, field_units, required_field_names
+from .units import to_si
+
+
+def params_from_mapping(data: Mapping, *, base: VehicleParams | None = None,
+                        where: str = "") -> VehicleParams:
+    """Build :class:`VehicleParams` from ``{name: value}``.
+
+    Each value is a number (taken as SI), a pint quantity or a string with a
+    unit, e.g. ``{"I_b": "1.591e6 slug*inch**2"}``.  Without ``base`` every
+    required field must be present; with ``base`` the mapping overrides it.
+    Unknown keys (with the list of valid ones), missing keys and values of the
+    wrong dimension raise :class:`ParameterError`; ``where`` prefixes messages
+    (e.g. a file name and table).
+    """
+    if not isinstance(data, Mapping):
+        raise ParameterError(f"{where or 'vehicle'}: expected a table of parameters, got {data!r}")
+    prefix = f"{where}." if where else ""
+    units = field_units()
+    unknown = sorted(set(data) - set(units))
+    if unknown:
+        raise ParameterError(
+            f"{prefix}{unknown[0]}: unknown parameter{'s ' + str(unknown) if len(unknown) > 1 else ''}; "
+            f"valid names are {field_names()}"
+        )
+    if base is None:
+        missing = [n for n in required_field_names() if n not in data]
+        if missing:
+            raise ParameterError(f"{prefix}{missing[0]}: missing parameter(s) {missing}")
+    values = {name: to_si(value, units[name], prefix + name) for name, value in data.items()}
+    if base is None:
+        return VehicleParams(**values)
+    return base.replace(**values)
+
+
+def params_from_toml(path: str | Path, table: str | None = "vehicle") -> VehicleParams:
+    """Read parameters from the TOML file ``path`` (table ``table``; ``None`` = top level)."""
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            doc = tomllib.load(fh)
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
+    if table is not None:
+        if table not in doc:
+            raise ParameterError(f"{path}: missing table [{table}]")
+        doc = doc[table]
+    return params_from_mapping(doc, where=f"{path}:{table}" if table else str(path))

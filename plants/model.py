@@ -1,0 +1,104 @@
+"""The one source of truth: the second-order vehicle model.
+
+    M q̈ + (C0 + C1/V) q̇ + K q = F0 w + (F1/V) ẇ + G u
+
+q are named degrees of freedom, w the rail centreline under each axle
+(w_k(s) = e^{-s x_k / V} y_rf, x_k the axle's distance behind the leading axle),
+u the actuator forces and torques.  M, C0, C1, K, F0, F1, G do not depend on
+the speed V, which is what lets analyses batch over speed.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ModelError
+
+
+@dataclass(frozen=True)
+class Output:
+    """A named output y = q_row·q + v_row·q̇ + a_row·q̈ + w_row·w (SI unit ``unit``)."""
+
+    name: str
+    unit: str
+    description: str
+    q_row: np.ndarray
+    v_row: np.ndarray
+    a_row: np.ndarray
+    w_row: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class SecondOrderModel:
+    """Speed-independent matrices of one vehicle configuration (see module docstring).
+
+    Attributes
+    ----------
+    dofs : tuple of str
+        Degree-of-freedom names (m or rad).  ``massless[i]`` marks a node with
+        no inertia (the spring–damper junction of a K-B-series yaw secondary):
+        its row of ``M`` is zero and it contributes one first-order state.
+    rail_inputs, axle_offsets : tuple of str, ndarray
+        Names of the axle rail positions w and each axle's distance (m) behind
+        the leading axle; the delay of w_k at speed V is ``axle_offsets[k]/V``.
+    actuators : tuple of str
+        Actuator inputs u (N for F_bc*, N·m for T_bc*).
+    """
+
+    config: dict
+    params: object
+    dofs: tuple
+    velocity_names: tuple
+    massless: np.ndarray
+    M: np.ndarray
+    C0: np.ndarray
+    C1: np.ndarray
+    K: np.ndarray
+    F0: np.ndarray
+    F1: np.ndarray
+    G: np.ndarray
+    rail_inputs: tuple
+    axle_offsets: np.ndarray
+    actuators: tuple
+    outputs: dict = field(repr=False)
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.dofs)
+
+    def index(self, dof: str) -> int:
+        return self.dofs.index(dof)
+
+    def damping(self, speed):
+        """C(V) = C0 + C1/V, N·s/m (batched over an array of speeds: shape (..., n, n))."""
+        v = np.asarray(speed, dtype=float)[..., None, None]
+        return self.C0 + self.C1 / v
+
+    def rail_velocity_matrix(self, speed):
+        """F1(V) = F1/V, the ẇ input matrix."""
+        v = np.asarray(speed, dtype=float)[..., None, None]
+        return self.F1 / v
+
+    def delays(self, speed: float) -> np.ndarray:
+        """Transit delay of each axle's rail input, s."""
+        return self.axle_offsets / float(speed)
+
+    def rail_shape(self, s, speed: float) -> np.ndarray:
+        """w(s)/y_rf(s) = exp(-s·τ_k) for each axle; shape ``s.shape + (n_w,)``."""
+        s = np.asarray(s)
+        return np.exp(-s[..., None] * self.delays(speed))
+
+    def check_mass_matrix(self):
+        """Raise :class:`ModelError` if the inertial part of M is singular."""
+        inertial = ~self.massless
+        Mi = self.M[np.ix_(inertial, inertial)]
+        if not np.all(self.M[self.massless] == 0):
+            raise ModelError("internal: a massless node has inertia")
+        sv = np.linalg.svd(Mi, compute_uv=False)
+        if sv[-1] <= 1e-10 * sv[0]:
+            raise ModelError(
+                "the mass matrix M (after acceleration-feedback gains D5, D6, D11, D12, D15, D18) "
+                f"is singular: singular values {sv[0]:.4g} … {sv[-1]:.4g}; the closed loop has "
+                "no well-defined dynamics — reduce the acceleration gains"
+            )

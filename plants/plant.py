@@ -1,0 +1,165 @@
+"""A vehicle at one speed: poles, exact frequency response, python-control state space."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError, SignalError
+from .model import Output, SecondOrderModel
+from .assembly import carbody_point_output
+from .realization import first_order, system_matrix
+from .units import speed_to_si
+
+RAIL_INPUT = "y_rf"
+INPUT_UNITS = {"y_rf": "m", "v_rf": "m/s"}
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """Complex responses ``data[i_out, i_in, i_omega]`` (output unit per input unit)."""
+
+    omega: np.ndarray
+    outputs: tuple
+    inputs: tuple
+    data: np.ndarray
+    units: dict
+
+    def __call__(self, output: str, input: str = RAIL_INPUT) -> np.ndarray:
+        try:
+            return self.data[self.outputs.index(output), self.inputs.index(input)]
+        except ValueError:
+            raise SignalError(f"no response {output!r} <- {input!r}; outputs {list(self.outputs)}, "
+                              f"inputs {list(self.inputs)}") from None
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return self.omega / (2.0 * np.pi)
+
+    def to_dict(self) -> dict:
+        return {"omega_rad_s": self.omega.tolist(), "outputs": list(self.outputs),
+                "inputs": list(self.inputs), "units": dict(self.units),
+                "real": self.data.real.tolist(), "imag": self.data.imag.tolist()}
+
+
+class Plant:
+    """One vehicle configuration at forward speed ``speed`` (m/s).
+
+    Build with :func:`plants.build`.  The model is the second-order system
+    ``M q̈ + C(V) q̇ + K q = F0 w + F1(V) ẇ + G u`` held in :attr:`model`.
+    """
+
+    def __init__(self, model: SecondOrderModel, speed):
+        speed = speed_to_si(speed)
+        if not speed > 0:
+            raise ModelError(f"speed = {speed!r} m/s: must be > 0 (the creep terms go as 1/V)")
+        self.model = model
+        self.speed = speed
+
+    # -- description -----------------------------------------------------------------
+    @property
+    def params(self):
+        return self.model.params
+
+    @property
+    def config(self) -> dict:
+        return dict(self.model.config)
+
+    @property
+    def inputs(self) -> tuple:
+        return (RAIL_INPUT,) + self.model.actuators
+
+    @property
+    def outputs(self) -> tuple:
+        return tuple(self.model.outputs)
+
+    @property
+    def delays(self) -> dict:
+        """Rail input name -> transit delay from the leading axle, s."""
+        return dict(zip(self.model.rail_inputs, self.model.delays(self.speed)))
+
+    def __repr__(self):
+        c = self.model.config
+        return (f"Plant({c['carbody'].upper()}-{c['truck'].upper()}, yaw {c['yaw_secondary']}, "
+                f"V={self.speed:.4g} m/s, {len(self.state_names)} states)")
+
+    def output(self, name) -> Output:
+        """The :class:`~plants.model.Output` called ``name`` (or pass an Output through)."""
+        if isinstance(name, Output):
+            return name
+        try:
+            return self.model.outputs[name]
+        except (KeyError, TypeError):
+            raise SignalError(f"unknown output {name!r}; this plant has {list(self.outputs)} "
+                              "(and carbody_acceleration_at(rho))") from None
+
+    def carbody_acceleration_at(self, rho: float) -> Output:
+        """Output: carbody lateral acceleration at ρ·L ahead of the centre, m/s² (Eq. 9.1.3)."""
+        return carbody_point_output(self.model, float(rho))
+
+    @property
+    def state_names(self) -> tuple:
+        return first_order(self.model, self.speed).state_names
+
+    # -- analyses --------------------------------------------------------------------
+    def poles(self) -> np.ndarray:
+        """Eigenvalues of the first-order form, rad/s, sorted by real part (largest first)."""
+        ev = np.linalg.eigvals(system_matrix(self.model, self.speed))
+        return ev[np.lexsort((-ev.imag, -ev.real))]
+
+    def frequency_response(self, omega, outputs=None, inputs=None) -> FrequencyResponse:
+        """Exact-delay complex frequency response at ``omega`` (rad/s), vectorised.
+
+        Solves (M s² + C s + K) Q = (F0 + s F1) e^{-sτ} y_rf + G u at s = jω for
+        all frequencies in one batched LAPACK call.  ``outputs`` defaults to all
+        named outputs, ``inputs`` to ``['y_rf']``.
+        """
+        m = self.model
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        if omega.ndim != 1 or not np.all(np.isfinite(omega)):
+            raise ModelError("omega: expected a 1-D array of finite frequencies in rad/s")
+        outs = [self.output(o) for o in (self.outputs if outputs is None else _as_list(outputs))]
+        ins = [RAIL_INPUT] if inputs is None else _as_list(inputs)
+        for i in ins:
+            if i not in self.inputs:
+                raise SignalError(f"unknown input {i!r}; this plant has {list(self.inputs)}")
+        s = 1j * omega
+        Z = (m.M * s[:, None, None] ** 2 + m.damping(self.speed) * s[:, None, None] + m.K)
+        d = m.rail_shape(s, self.speed)                                   # (nω, nw)
+        cols = []
+        for i in ins:
+            if i == RAIL_INPUT:
+                F = m.F0 + s[:, None, None] * m.rail_velocity_matrix(self.speed)
+                cols.append(np.einsum("fnw,fw->fn", F, d))
+            else:
+                cols.append(np.broadcast_to(m.G[:, m.actuators.index(i)], (len(s), m.n_dof)))
+        rhs = np.stack(cols, axis=-1)                                     # (nω, n, nin)
+        Q = np.linalg.solve(Z, rhs)
+        data = np.empty((len(outs), len(ins), len(s)), dtype=complex)
+        for k, o in enumerate(outs):
+            row = o.q_row + s[:, None] * o.v_row + s[:, None] ** 2 * o.a_row   # (nω, n)
+            y = np.einsum("fn,fni->fi", row, Q)
+            for j, i in enumerate(ins):
+                if i == RAIL_INPUT:
+                    y[:, j] += d @ o.w_row
+            data[k] = y.T
+        units = {o.name: o.unit for o in outs}
+        units.update({i: INPUT_UNITS.get(i, "N*m" if i.startswith("T") else "N") for i in ins})
+        return FrequencyResponse(omega, tuple(o.name for o in outs), tuple(ins), data, units)
+
+    def to_statespace(self, pade_order=None, outputs=None, inputs=None, *,
+                      bandwidth_hz: float = 30.0, rail_input: str = RAIL_INPUT):
+        """python-control ``StateSpace`` with named inputs, outputs and states.
+
+        See :func:`plants.statespace.to_statespace` for the construction (ẇ
+        removed by a change of state variable, delays as cascaded Padé sections).
+        """
+        from .statespace import to_statespace
+        return to_statespace(self, pade_order=pade_order, outputs=outputs, inputs=inputs,
+                             bandwidth_hz=bandwidth_hz, rail_input=rail_input)
+
+
+def _as_list(x):
+    if isinstance(x, (str, Output)):
+        return [x]
+    return list(x)

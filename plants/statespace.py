@@ -1,0 +1,157 @@
+"""python-control state space of a plant, with Padé-approximated delays.
+
+Construction
+------------
+1. The vehicle's first-order form ẋ = A x + B_w w + B_ẇ ẇ + B_u u
+   (:mod:`plants.realization`).
+2. A rail subsystem produces the axle inputs from the single rail input: the
+   distinct axle offsets are sorted and joined by a chain of Padé delay
+   sections (:mod:`plants.delays`), each axle a tap, so
+   w = C_r x_r + D_r y_rf and ẇ = C_r A_r x_r + C_r B_r y_rf + D_r ẏ_rf.
+3. The ẏ_rf term is removed exactly by the change of state variable
+   x̃ = x − B_ẇ D_r y_rf, which leaves a proper system in y_rf.  An output
+   that still needs ẏ_rf (e.g. a truck acceleration, whose creep force acts
+   directly on the rail velocity) cannot be realised from y_rf: asking for it
+   is an error; build with ``rail_input='v_rf'`` (rail lateral velocity, an
+   integrator added) to get it.
+"""
+from __future__ import annotations
+
+import math
+
+import control as ct
+import numpy as np
+
+from .delays import auto_order, pade_delay
+from .errors import ModelError, SignalError
+from .realization import first_order
+
+_TOL = 1e-12
+
+
+def rail_chain(offsets, speed, pade_order, omega_max):
+    """State space of the axle taps: w = C x + D u, ẋ = A x + B u (u = rail position).
+
+    Returns (A, B, C, D, state_names, orders), one Padé block per gap between
+    consecutive distinct axle offsets.
+    """
+    offsets = np.asarray(offsets, dtype=float)
+    uniq = np.unique(offsets)
+    blocks, names, orders = [], [], []
+    for gap_i, (a, b) in enumerate(zip(uniq[:-1], uniq[1:])):
+        tau = (b - a) / speed
+        order = auto_order(tau, omega_max) if pade_order is None else int(pade_order)
+        blocks.append(pade_delay(tau, order))
+        orders.append(order)
+        names += [f"pade{gap_i + 1}_{k + 1}" for k in range(blocks[-1][0].shape[0])]
+    nr = len(names)
+    A = np.zeros((nr, nr))
+    B = np.zeros((nr, 1))
+    # running tap: y = Ct x + Dt u
+    Ct, Dt = np.zeros((1, nr)), np.ones((1, 1))
+    taps = [(Ct.copy(), Dt.copy())]
+    i = 0
+    for a_, b_, c_, d_ in blocks:
+        k = a_.shape[0]
+        sl = slice(i, i + k)
+        A[sl, sl] = a_
+        A[sl, :] += b_ @ Ct
+        B[sl] = b_ @ Dt
+        Ct = d_ @ Ct
+        Ct[:, sl] += c_
+        Dt = d_ @ Dt
+        taps.append((Ct.copy(), Dt.copy()))
+        i += k
+    C = np.zeros((len(offsets), nr))
+    D = np.zeros((len(offsets), 1))
+    for j, x in enumerate(offsets):
+        c, d = taps[int(np.searchsorted(uniq, x))]
+        C[j], D[j] = c[0], d[0]
+    return A, B, C, D, names, orders
+
+
+def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
+                  bandwidth_hz: float = 30.0, rail_input: str = "y_rf"):
+    """State space of ``plant`` as a ``control.StateSpace``.
+
+    Parameters
+    ----------
+    pade_order : int or None
+        Padé order of every delay block; ``None`` chooses, per block, the order
+        that keeps that delay accurate to about 1e-3 up to ``bandwidth_hz``
+        (:func:`plants.delays.auto_order`).  ``0`` drops the delays (τ → 0).
+    outputs : list of str or Output, optional
+        Default: every named output realisable from ``rail_input``.
+    inputs : list of str, optional
+        Subset of ``['y_rf' (or 'v_rf'), 'F_bc…', 'T_bc…']``; default all.
+    rail_input : {'y_rf', 'v_rf'}
+        Rail centreline position (m) at the leading axle, or its rate (m/s).
+    """
+    if rail_input not in ("y_rf", "v_rf"):
+        raise ModelError(f"rail_input={rail_input!r}: expected 'y_rf' or 'v_rf'")
+    if not (bandwidth_hz > 0 and math.isfinite(bandwidth_hz)):
+        raise ModelError(f"bandwidth_hz = {bandwidth_hz!r}: must be finite and > 0")
+    m = plant.model
+    fo = first_order(m, plant.speed)
+    Ar, Br, Cw, Dw, rnames, orders = rail_chain(m.axle_offsets, plant.speed, pade_order,
+                                                2 * math.pi * bandwidth_hz)
+    Cwd, Dwd, E = Cw @ Ar, Cw @ Br, Dw
+    if rail_input == "v_rf":
+        # integrator r = ∫v drives the chain: w = [Dw, Cw][r; xr],
+        # ẇ = Cw Ar xr + Cw Br r + Dw v — no derivative of the input remains
+        nr = Ar.shape[0]
+        Cw, Cwd, Dwd = np.hstack([Dw, Cw]), np.hstack([Dwd, Cwd]), Dw
+        Dw, E = np.zeros_like(Dw), np.zeros_like(Dw)
+        Ar = np.block([[np.zeros((1, 1)), np.zeros((1, nr))], [Br, Ar]])
+        Br = np.vstack([np.ones((1, 1)), np.zeros((nr, 1))])
+        rnames = ["y_rf"] + rnames
+    shift = fo.Bwd @ E                                   # x̃ = x - shift·u_r
+    A = np.block([[fo.A, fo.Bw @ Cw + fo.Bwd @ Cwd], [np.zeros((Ar.shape[0], fo.A.shape[0])), Ar]])
+    B_r = np.vstack([fo.A @ shift + fo.Bw @ Dw + fo.Bwd @ Dwd, Br])
+    B_u = np.vstack([fo.Bu, np.zeros((Ar.shape[0], fo.Bu.shape[1]))])
+    nx = fo.A.shape[0]
+
+    all_outs = list(m.outputs) if outputs is None else (
+        [outputs] if isinstance(outputs, str) else list(outputs))
+    rows_C, rows_Dr, rows_Du, names = [], [], [], []
+    for name in all_outs:
+        o = plant.output(name)
+        Cy = o.q_row @ fo.Cq + o.v_row @ fo.Cv + o.a_row @ fo.Ca
+        Dyw = o.a_row @ fo.Da_w + o.w_row
+        Dywd = o.a_row @ fo.Da_wd
+        Dyu = o.a_row @ fo.Da_u
+        improper = Dywd @ E
+        scale = max(np.abs(Cy).max(), np.abs(Dyw).max(), 1e-300)
+        if np.abs(improper).max() > _TOL * scale * max(1.0, np.abs(fo.A).max()):
+            if outputs is None:
+                continue                                  # left out of the default set
+            raise ModelError(
+                f"output {o.name!r} responds directly to the rail velocity dy_rf/dt, so it has no "
+                f"proper state space from input 'y_rf'; use rail_input='v_rf'"
+            )
+        rows_C.append(np.concatenate([Cy, Dyw @ Cw + Dywd @ Cwd]))
+        rows_Dr.append(Cy @ shift + Dyw @ Dw + Dywd @ Dwd)
+        rows_Du.append(Dyu)
+        names.append(o.name)
+    C = np.array(rows_C).reshape(len(names), A.shape[0])
+    D_r = np.array(rows_Dr).reshape(len(names), 1)
+    D_u = np.array(rows_Du).reshape(len(names), B_u.shape[1])
+
+    in_names = [rail_input] + list(m.actuators)
+    chosen = in_names if inputs is None else ([inputs] if isinstance(inputs, str) else list(inputs))
+    for i in chosen:
+        if i not in in_names:
+            raise SignalError(f"unknown input {i!r}; expected some of {in_names}")
+    B_all = np.hstack([B_r, B_u])
+    D_all = np.hstack([D_r, D_u])
+    sel = [in_names.index(i) for i in chosen]
+    state_names = [
+        (n + "_shift" if np.any(np.abs(shift[k]) > 0) else n) for k, n in enumerate(fo.state_names)
+    ] + rnames
+    c = m.config
+    sys = ct.ss(A, B_all[:, sel], C, D_all[:, sel], inputs=chosen, outputs=names,
+                states=state_names,
+                name=f"{c['carbody']}_{c['truck']}_{c['yaw_secondary']}_{plant.speed * 1000:.0f}mm_per_s")
+    sys.pade_orders = tuple(orders)
+    sys.vehicle_states = nx
+    return sys

@@ -1,0 +1,33 @@
+"""A plant family: the arguments of ``plants.build`` without the speed."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import plants
+from plants import ModelError, SecondOrderModel
+
+_KEYS = ("params", "carbody", "truck", "yaw_secondary", "gains")
+
+
+def as_model(family) -> SecondOrderModel:
+    """Return the speed-independent model of ``family``.
+
+    ``family`` is a :class:`plants.SecondOrderModel`, a :class:`plants.Plant`
+    (its speed is ignored) or a mapping with ``params`` and optionally
+    ``carbody``, ``truck``, ``yaw_secondary`` and ``gains`` (as for
+    :func:`plants.build`).  Unknown keys are errors.
+    """
+    if isinstance(family, SecondOrderModel):
+        return family
+    if isinstance(family, plants.Plant):
+        return family.model
+    if isinstance(family, Mapping):
+        unknown = sorted(set(family) - set(_KEYS))
+        if unknown:
+            raise ModelError(f"family: unknown key(s) {unknown}; expected some of {list(_KEYS)} "
+                             "(speed is not part of a family)")
+        if "params" not in family:
+            raise ModelError("family: missing key 'params'")
+        return plants.assemble(**family)
+    raise ModelError(f"family: expected a mapping of plants.build arguments, a Plant or a "
+                     f"SecondOrderModel, got {type(family).__name__}")

@@ -1,0 +1,127 @@
+"""Stability: least-damped mode and critical speeds (thesis §4.1, §5.2, §9.2)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from plants import ModelError
+from plants.realization import system_matrix
+from plants.units import speed_to_si
+
+from .family import as_model
+from .modes import Mode, modes
+
+#: Real parts above this (1/s) count as unstable; a neutral pole at 0 (e.g. an
+#: RIW truck with no gravitational stiffness drifting laterally) is not.
+UNSTABLE_TOL = 1e-9
+
+
+def spectral_abscissa(model, speeds) -> np.ndarray:
+    """max Re λ(A(V)) for each speed (1/s), eigenvalues of all speeds in one LAPACK batch."""
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    return np.linalg.eigvals(system_matrix(model, speeds)).real.max(axis=-1)
+
+
+def least_damped(plant) -> Mode:
+    """Least-damped mode (smallest damping ratio) of a plant: frequency, ζ and label.
+
+    The label comes from the eigenvector's kinetic-energy split
+    (:func:`workbench.modes.energy_split`): truck-dominated = secondary hunting,
+    carbody-lateral = primary hunting, carbody-yaw = yaw mode (fishtail).
+    """
+    return modes(plant.model, plant.speed)[0]
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A speed where stability changes: ``speed_m_s``, ``direction`` ('loses' or
+    'regains' stability as speed rises), and the crossing ``mode``."""
+
+    speed_m_s: float
+    direction: str
+    mode: Mode
+
+    @property
+    def speed_ft_s(self) -> float:
+        return self.speed_m_s / 0.3048
+
+    @property
+    def speed_mph(self) -> float:
+        return self.speed_m_s / 0.44704
+
+    def to_dict(self) -> dict:
+        return {"speed_m_s": self.speed_m_s, "speed_ft_s": self.speed_ft_s,
+                "speed_mph": self.speed_mph, "direction": self.direction,
+                "mode": self.mode.to_dict()}
+
+
+@dataclass(frozen=True)
+class CriticalSpeeds:
+    """Every stability change in ``speed_range`` (m/s); ``stable_at_start`` says whether
+    the vehicle is stable at the lower end."""
+
+    speed_range: tuple
+    grid_step_m_s: float
+    stable_at_start: bool
+    crossings: list = field(default_factory=list)
+
+    @property
+    def speeds(self) -> np.ndarray:
+        return np.array([c.speed_m_s for c in self.crossings])
+
+    @property
+    def first_loss(self):
+        """Lowest speed (m/s) at which stability is lost, or ``None``."""
+        if not self.stable_at_start:
+            return self.speed_range[0]
+        for c in self.crossings:
+            if c.direction == "loses":
+                return c.speed_m_s
+        return None
+
+    def to_dict(self) -> dict:
+        return {"speed_range_m_s": list(self.speed_range), "grid_step_m_s": self.grid_step_m_s,
+                "stable_at_start": self.stable_at_start,
+                "crossings": [c.to_dict() for c in self.crossings]}
+
+
+def critical_speeds(family, speed_range=(1.0, 150.0), *, grid_step=0.25, xtol=0.01) -> CriticalSpeeds:
+    """Every speed in ``speed_range`` where the vehicle loses or regains stability.
+
+    Method: the spectral abscissa a(V) = max Re λ(V) is continuous in V.  It
+    is evaluated on a uniform grid of spacing ``grid_step`` (m/s; eigenvalues
+    of all grid points in one batched call), every sign change of a(V) between
+    neighbouring points brackets a crossing, and each bracket is refined with
+    Brent's method to ``xtol`` (m/s, default 0.01).
+
+    Guarantee: a band of stability or instability wider than ``grid_step``
+    contains at least one grid point, so both of its edges are found.  Bands
+    narrower than ``grid_step`` may be missed; lower ``grid_step`` to resolve
+    them (the cost is linear in the number of grid points).
+
+    Parameters
+    ----------
+    family : mapping of ``plants.build`` arguments without ``speed``, or a model
+    speed_range : (V_min, V_max), m/s or quantities/strings ('300 mph'); V_min > 0
+    """
+    model = as_model(family)
+    lo, hi = (speed_to_si(v) for v in speed_range)
+    if not (0 < lo < hi):
+        raise ModelError(f"speed_range = {speed_range!r}: expected 0 < V_min < V_max (m/s)")
+    if not grid_step > 0:
+        raise ModelError(f"grid_step = {grid_step!r}: must be > 0 (m/s)")
+    n = max(2, int(np.ceil((hi - lo) / grid_step)) + 1)
+    V = np.linspace(lo, hi, n)
+    a = spectral_abscissa(model, V) - UNSTABLE_TOL
+    unstable = a > 0
+    crossings = []
+    f = lambda v: spectral_abscissa(model, v)[0] - UNSTABLE_TOL
+    for i in np.flatnonzero(unstable[1:] != unstable[:-1]):
+        vc = brentq(f, V[i], V[i + 1], xtol=xtol)
+        direction = "loses" if unstable[i + 1] else "regains"
+        probe = min(vc + xtol, hi) if direction == "loses" else max(vc - xtol, lo)
+        mode = max(modes(model, probe), key=lambda m: m.pole.real)
+        crossings.append(Crossing(float(vc), direction, mode))
+    return CriticalSpeeds((lo, hi), float(V[1] - V[0]), bool(not unstable[0]), crossings)
