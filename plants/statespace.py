@@ -120,9 +120,10 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         Dyw = o.a_row @ fo.Da_w + o.w_row
         Dywd = o.a_row @ fo.Da_wd
         Dyu = o.a_row @ fo.Da_u
-        improper = Dywd @ E
-        scale = max(np.abs(Cy).max(), np.abs(Dyw).max(), 1e-300)
-        if np.abs(improper).max() > _TOL * scale * max(1.0, np.abs(fo.A).max()):
+        # any direct dependence on ẇ is improper in y_rf (test Dywd itself: with an
+        # odd Padé order the front and delayed rear terms can cancel in Dywd @ E)
+        improper = rail_input == "y_rf" and np.abs(Dywd).max() > _TOL * max(np.abs(fo.Da_wd).max(), 1e-300)
+        if improper:
             if outputs is None:
                 continue                                  # left out of the default set
             raise ModelError(
@@ -155,3 +156,21 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     sys.pade_orders = tuple(orders)
     sys.vehicle_states = nx
     return sys
+
+
+def pade_error(plant, pade_order=None, outputs=None, band_hz=(0.1, 30.0), n_freq=600,
+               bandwidth_hz=None):
+    """Worst relative error of the Padé state space against the exact-delay response.
+
+    max over ``band_hz`` (log-spaced, ``n_freq`` points) and over ``outputs``
+    (default: the carbody accelerations) of |G_ss(jω) − G(jω)| / |G(jω)|, input y_rf.
+    """
+    if outputs is None:
+        outputs = [o for o in ("a_c", "a_c1", "a_c2") if o in plant.outputs]
+    bw = band_hz[1] if bandwidth_hz is None else bandwidth_hz
+    w = 2 * np.pi * np.logspace(np.log10(band_hz[0]), np.log10(band_hz[1]), n_freq)
+    exact = plant.frequency_response(w, outputs=outputs).data[:, 0, :]
+    sys = to_statespace(plant, pade_order=pade_order, outputs=outputs, inputs=["y_rf"],
+                        bandwidth_hz=bw)
+    approx = np.asarray(sys.frequency_response(w).complex).reshape(len(outputs), len(w))
+    return float(np.max(np.abs(approx - exact) / np.abs(exact)))

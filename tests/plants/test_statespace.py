@@ -1,0 +1,118 @@
+"""python-control state space vs the exact-delay frequency response (two independent paths)."""
+import control as ct
+import numpy as np
+import pytest
+
+import plants
+from plants import ModelError, SignalError
+from plants.statespace import pade_error
+from conftest import MPH
+
+W = 2 * np.pi * np.logspace(-1, np.log10(30), 400)
+#: Default-order bound (pade_order=None, 30 Hz): worst pointwise relative error over
+#: 0.1–30 Hz of the carbody accelerations.  Measured 1e-8…4e-7 (README table); the
+#: bound leaves two decades for other parameter points.
+DEFAULT_BOUND = 1e-5
+
+
+def _ss_response(sys, w, outputs, inputs):
+    fr = sys.frequency_response(w)
+    H = np.asarray(fr.complex).reshape(len(sys.output_labels), len(sys.input_labels), len(w))
+    return H[[sys.output_labels.index(o) for o in outputs]][:, [sys.input_labels.index(i) for i in inputs]]
+
+
+@pytest.mark.parametrize("carbody", ["lmo", "rpb"])
+@pytest.mark.parametrize("mph", [100, 200])
+def test_default_pade_meets_bound(baseline, carbody, mph):
+    plant = plants.build(baseline, carbody, speed=mph * MPH)
+    err = pade_error(plant)
+    print(f"{carbody} {mph} mph default order: worst relative error {err:.2e}")
+    assert err < DEFAULT_BOUND
+
+
+@pytest.mark.parametrize("order", [2, 4, 8, 16, 32])
+def test_fixed_orders_reported(baseline, order):
+    """The README table: worst error for each fixed order; more order never hurts much
+    and order 32 on the LMO (τ = 2kh/V only) is essentially exact."""
+    errs = {}
+    for carbody in ("lmo", "rpb"):
+        for mph in (100, 200):
+            errs[carbody, mph] = pade_error(plants.build(baseline, carbody, speed=mph * MPH), order)
+    print(order, {k: f"{v:.1e}" for k, v in errs.items()})
+    if order >= 16:
+        assert errs["lmo", 100] < 1e-8 and errs["lmo", 200] < 1e-8
+
+
+@pytest.mark.parametrize("carbody,truck,yaw", [("lmo", "rc", "parallel"), ("rpb", "riw", "parallel"),
+                                               ("lmo", "rc", "series"), ("rpb", "rc", "series")])
+def test_all_outputs_and_actuator_inputs_agree(example_vehicle, carbody, truck, yaw):
+    p = example_vehicle if truck == "rc" else plants.thesis_riw_baseline().replace(B_b=1e5)
+    gains = {"D1": 2e5, "D2": 2e5, "D3": 3e4, "D4": 3e4, "D5": 500.0, "D6": 500.0, "D7": 1e5}
+    plant = plants.build(p, carbody, truck, yaw, speed=150 * MPH, gains=gains)
+    sys = plant.to_statespace()
+    assert isinstance(sys, ct.StateSpace)
+    inputs = list(sys.input_labels)
+    outputs = list(sys.output_labels)
+    assert inputs == ["y_rf"] + [a for a in plant.inputs if a != "y_rf"]
+    exact = plant.frequency_response(W, outputs=outputs, inputs=inputs).data
+    approx = _ss_response(sys, W, outputs, inputs)
+    scale = np.abs(exact).max(axis=2, keepdims=True) + 1e-300
+    assert np.max(np.abs(approx - exact) / scale) < 1e-6
+    # poles: the vehicle's plus stable Padé poles
+    ev = np.linalg.eigvals(sys.A)
+    for lam in plant.poles():
+        assert np.min(np.abs(ev - lam)) < 1e-8 * max(1, abs(lam))
+    assert sys.nstates == len(plant.state_names) + sum(sys.pade_orders)
+
+
+def test_truck_acceleration_needs_rail_velocity_input(baseline):
+    plant = plants.build(baseline, "lmo", speed=100 * MPH)
+    with pytest.raises(ModelError, match="v_rf"):
+        plant.to_statespace(outputs=["da_rel"])
+    # the default output set leaves it out rather than failing
+    assert "da_rel" not in plant.to_statespace().output_labels
+    sys = plant.to_statespace(outputs=["da_rel", "a_c", "te"], rail_input="v_rf")
+    exact = plant.frequency_response(W, outputs=["da_rel", "a_c", "te"])
+    H = _ss_response(sys, W, ["da_rel", "a_c", "te"], ["v_rf"])
+    # v_rf = s·y_rf, so G_v = G_y / s
+    np.testing.assert_allclose(H[:, 0, :], exact.data[:, 0, :] / (1j * W), rtol=1e-6)
+
+
+def test_named_signals_and_states(baseline):
+    sys = plants.build(baseline, "rpb", speed=100 * MPH).to_statespace(pade_order=4)
+    assert {"a_c1", "a_c2", "te1", "te2", "dphi_rel2", "y_b1"} <= set(sys.output_labels)
+    assert sys.input_labels == ["y_rf", "F_bc1", "F_bc2", "T_bc1", "T_bc2"]
+    assert sys.state_labels[:4] == ["y_c", "v_c_shift", "phi_c", "omega_c_shift"] or \
+        sys.state_labels[0] == "y_c"
+    assert any(s.startswith("pade") for s in sys.state_labels)
+
+
+def test_bad_signal_names(baseline):
+    plant = plants.build(baseline, "lmo", speed=30.0)
+    with pytest.raises(SignalError, match="a_c9"):
+        plant.frequency_response(W, outputs=["a_c9"])
+    with pytest.raises(SignalError, match="T_bc1"):
+        plant.frequency_response(W, inputs=["T_bc1"])
+    with pytest.raises(SignalError, match="F_x"):
+        plant.to_statespace(inputs=["F_x"])
+    with pytest.raises(ModelError, match="pade_order"):
+        plant.to_statespace(pade_order=-1)
+
+
+def test_carbody_point_output(baseline):
+    plant = plants.build(baseline, "rpb", speed=100 * MPH)
+    fr = plant.frequency_response(W, outputs=["a_c1", "a_c2", "a_c", plant.carbody_acceleration_at(0.5)])
+    # acceleration is linear along the body: a(ρ=0.5) = (a_c + a_c1)/2
+    np.testing.assert_allclose(fr("a_c@0.5"), (fr("a_c") + fr("a_c1")) / 2, rtol=1e-10)
+    np.testing.assert_allclose(fr("a_c"), (fr("a_c1") + fr("a_c2")) / 2, rtol=1e-10)
+
+
+def test_frequency_response_is_batched_and_exact_delay(baseline):
+    """The truck-mean-rail term of te is exact: at the node frequencies of Eq. 4.3.3 the
+    in-phase factor (1+e^{-jωτ})/2 vanishes, so te equals y_b's response there."""
+    V = 100 * MPH
+    plant = plants.build(baseline, "lmo", speed=V)
+    tau = baseline.wheelbase / V
+    nodes = 2 * np.pi * (2 * np.arange(4) + 1) / (2 * tau)
+    fr = plant.frequency_response(nodes, outputs=["te", "y_b"])
+    np.testing.assert_allclose(fr("te"), fr("y_b"), rtol=1e-12, atol=1e-15)
