@@ -1,5 +1,6 @@
-"""Controllers acting on the vehicle models (thesis Ch. 6–8 and modern designs).
+"""Controllers acting on the vehicle models (thesis Ch. 6–8 and modern designs)."""
+from .asymmetric import passive_asymmetric
+from .gains import GeneralGains
+from .steering import relative_steering, steering_scale
 
-The thesis's general 18-gain law is applied through ``plants.build(..., gains=...)``;
-named special cases (relative steering, passive asymmetric secondary) arrive here.
-"""
+__all__ = ["GeneralGains", "passive_asymmetric", "relative_steering", "steering_scale"]

@@ -8,10 +8,10 @@ import numpy as np
 from .errors import ModelError, SignalError
 from .model import Output, SecondOrderModel
 from .assembly import carbody_point_output
+from .frequency import RAIL_INPUT, output_response, solve
 from .realization import first_order, system_matrix
 from .units import speed_to_si
 
-RAIL_INPUT = "y_rf"
 INPUT_UNITS = {"y_rf": "m", "v_rf": "m/s"}
 
 
@@ -116,33 +116,13 @@ class Plant:
         """
         m = self.model
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
-        if omega.ndim != 1 or not np.all(np.isfinite(omega)):
-            raise ModelError("omega: expected a 1-D array of finite frequencies in rad/s")
         outs = [self.output(o) for o in (self.outputs if outputs is None else _as_list(outputs))]
         ins = [RAIL_INPUT] if inputs is None else _as_list(inputs)
         for i in ins:
             if i not in self.inputs:
                 raise SignalError(f"unknown input {i!r}; this plant has {list(self.inputs)}")
-        s = 1j * omega
-        Z = (m.M * s[:, None, None] ** 2 + m.damping(self.speed) * s[:, None, None] + m.K)
-        d = m.rail_shape(s, self.speed)                                   # (nω, nw)
-        cols = []
-        for i in ins:
-            if i == RAIL_INPUT:
-                F = m.F0 + s[:, None, None] * m.rail_velocity_matrix(self.speed)
-                cols.append(np.einsum("fnw,fw->fn", F, d))
-            else:
-                cols.append(np.broadcast_to(m.G[:, m.actuators.index(i)], (len(s), m.n_dof)))
-        rhs = np.stack(cols, axis=-1)                                     # (nω, n, nin)
-        Q = np.linalg.solve(Z, rhs)
-        data = np.empty((len(outs), len(ins), len(s)), dtype=complex)
-        for k, o in enumerate(outs):
-            row = o.q_row + s[:, None] * o.v_row + s[:, None] ** 2 * o.a_row   # (nω, n)
-            y = np.einsum("fn,fni->fi", row, Q)
-            for j, i in enumerate(ins):
-                if i == RAIL_INPUT:
-                    y[:, j] += d @ o.w_row
-            data[k] = y.T
+        Q, d = solve(m, [self.speed], omega, ins)
+        data = np.stack([output_response(o, Q, d, omega, ins)[0].T for o in outs])
         units = {o.name: o.unit for o in outs}
         units.update({i: INPUT_UNITS.get(i, "N*m" if i.startswith("T") else "N") for i in ins})
         return FrequencyResponse(omega, tuple(o.name for o in outs), tuple(ins), data, units)

@@ -7,6 +7,7 @@ import plants
 from plants import ModelError, SecondOrderModel
 
 _KEYS = ("params", "carbody", "truck", "yaw_secondary", "gains")
+_SWEEP_KEYS = ("eps",)
 
 
 def as_model(family) -> SecondOrderModel:
@@ -15,19 +16,25 @@ def as_model(family) -> SecondOrderModel:
     ``family`` is a :class:`plants.SecondOrderModel`, a :class:`plants.Plant`
     (its speed is ignored) or a mapping with ``params`` and optionally
     ``carbody``, ``truck``, ``yaw_secondary`` and ``gains`` (as for
-    :func:`plants.build`).  Unknown keys are errors.
+    :func:`plants.build`), or ``eps`` = (ε1, ε2, ε3) for relative steering.  Unknown keys are errors.
     """
     if isinstance(family, SecondOrderModel):
         return family
     if isinstance(family, plants.Plant):
         return family.model
     if isinstance(family, Mapping):
-        unknown = sorted(set(family) - set(_KEYS))
+        unknown = sorted(set(family) - set(_KEYS) - set(_SWEEP_KEYS))
         if unknown:
             raise ModelError(f"family: unknown key(s) {unknown}; expected some of {list(_KEYS)} "
                              "(speed is not part of a family)")
         if "params" not in family:
             raise ModelError("family: missing key 'params'")
-        return plants.assemble(**family)
+        fam = dict(family)
+        if "eps" in fam:
+            if fam.get("gains") is not None:
+                raise ModelError("family: give either 'eps' (relative steering) or 'gains', not both")
+            from controllers import relative_steering
+            fam["gains"] = relative_steering(fam["params"], fam.pop("eps"))
+        return plants.assemble(**fam)
     raise ModelError(f"family: expected a mapping of plants.build arguments, a Plant or a "
                      f"SecondOrderModel, got {type(family).__name__}")

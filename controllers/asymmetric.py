@@ -1,0 +1,57 @@
+"""Passive asymmetric secondary suspension (thesis Ch. 8, Eqs. 6.3.11 / 8.1.3)."""
+from __future__ import annotations
+
+import math
+import warnings
+
+from plants import ModelError
+
+from .gains import GeneralGains
+
+
+def passive_asymmetric(params, sigma_k: float, sigma_b: float, *, l_k=None, l_b=None,
+                       K_b0=None, K_0=None, B_0=None):
+    """Adjusted parameters and gains of an asymmetric secondary (Eqs. 6.3.11, 8.1.3).
+
+    Two lineal springs K_0, σ_k K_0 and dampers B_0, σ_b B_0 at ±ℓ from the truck
+    centre give K_c = K_0(1+σ_k), B_c = B_0(1+σ_b), K_b = K_0 ℓ_k²(1+σ_k) + K_b0,
+    B_b = B_0 ℓ_b²(1+σ_b), D1 = D2 = D7 = D8 = K_0 ℓ_k (1−σ_k),
+    D3 = D4 = D9 = D10 = B_0 ℓ_b (1−σ_b).
+
+    By default (the thesis's example vehicle, §8.1) K_c and B_c keep their values
+    (K_0 = K_c/(1+σ_k), B_0 = B_c/(1+σ_b)), ℓ_k = ℓ_b = kh, and K_b0 = K_b − K_c ℓ_k²
+    so that K_b keeps its value too.  σ < 0 cannot be built passively (error);
+    lever arms beyond the wheelbase kh draw a warning.
+
+    Returns
+    -------
+    (VehicleParams, GeneralGains)
+    """
+    for name, val in (("sigma_k", sigma_k), ("sigma_b", sigma_b)):
+        if not isinstance(val, (int, float)) or not math.isfinite(val):
+            raise ModelError(f"{name} = {val!r}: expected a finite number")
+        if val < 0:
+            raise ModelError(f"{name} = {val!r}: must be >= 0 (a negative spring or damper "
+                             "rate is not realisable passively, Eqs. 8.1.1-8.1.2)")
+    kh = params.k * params.h
+    l_k = kh if l_k is None else float(l_k)
+    l_b = kh if l_b is None else float(l_b)
+    for name, val in (("l_k", l_k), ("l_b", l_b)):
+        if not val > 0:
+            raise ModelError(f"{name} = {val!r} m: must be > 0")
+        if val > kh * (1 + 1e-9):
+            warnings.warn(f"{name} = {val:.4g} m exceeds the truck half-wheelbase kh = {kh:.4g} m "
+                          "(§8.1: unlikely to be realisable)", stacklevel=2)
+    K_0 = params.K_c / (1 + sigma_k) if K_0 is None else float(K_0)
+    B_0 = params.B_c / (1 + sigma_b) if B_0 is None else float(B_0)
+    K_b0 = params.K_b - params.K_c * l_k**2 if K_b0 is None else float(K_b0)
+    if K_b0 < 0:
+        raise ModelError(f"K_b0 = {K_b0:.4g} N*m: must be >= 0 (torsional spring)")
+    new = params.replace(K_c=K_0 * (1 + sigma_k), B_c=B_0 * (1 + sigma_b),
+                         K_b=K_0 * l_k**2 * (1 + sigma_k) + K_b0, B_b=B_0 * l_b**2 * (1 + sigma_b))
+    D1 = K_0 * l_k * (1 - sigma_k)
+    D3 = B_0 * l_b * (1 - sigma_b)
+    gains = GeneralGains({"D1": D1, "D2": D1, "D7": D1, "D8": D1,
+                          "D3": D3, "D4": D3, "D9": D3, "D10": D3},
+                         origin=f"passive asymmetric kappa=({sigma_k:g}, {sigma_b:g})")
+    return new, gains
