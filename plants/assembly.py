@@ -171,13 +171,19 @@ def assemble(params: VehicleParams, carbody: str = "lmo", truck: str = "rc",
 
     massless = np.array([d.startswith("phi_s") for d in dofs])
     outputs = _outputs(p, carbody, sfx, dofs, rail, sensors, e)
+    for k, name in enumerate(actuators):
+        z = np.zeros(n)
+        unit = "N" if name.startswith("F") else "N*m"
+        act = name.replace("_bc", "_act")
+        outputs[act] = Output(act, unit, f"controller effort {name} = U q (Eqs. 6.2.1-6.2.2)",
+                              U[0][k], U[1][k], U[2][k], np.zeros(nw))
     model = SecondOrderModel(
         config={"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary,
                 "gains": {k: v for k, v in D.items() if v != 0.0}},
         params=p, dofs=tuple(dofs), velocity_names=tuple(vels), massless=massless,
         M=M, C0=C0, C1=C1, K=K, F0=F0, F1=F1, G=G,
         rail_inputs=tuple(rail), axle_offsets=np.array(offsets), actuators=tuple(actuators),
-        outputs=outputs,
+        outputs=outputs, U=tuple(U),
     )
     model.check_mass_matrix()
     return model

@@ -62,6 +62,8 @@ class SecondOrderModel:
     axle_offsets: np.ndarray
     actuators: tuple
     outputs: dict = field(repr=False)
+    U: tuple = field(default=(), repr=False)
+    """Controller sensing: actuator effort u = U[0] q + U[1] q̇ + U[2] q̈ (Eqs. 6.2.1–6.2.2)."""
 
     @property
     def n_dof(self) -> int:

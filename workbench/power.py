@@ -1,0 +1,61 @@
+"""Net mechanical power delivered by the actuators (thesis §6.7, Eq. 6.7.2; Fig. 7-8)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from plants.frequency import output_response, solve
+from plants.model import Output
+
+from .family import as_model
+from .ride import DEFAULT_ROUGHNESS, rail_psd
+
+HP = 745.69987158227022  # W per mechanical horsepower (550 ft·lbf/s)
+
+
+@dataclass(frozen=True)
+class ControlPower:
+    """Mean net power (W) the actuators deliver to the vehicle, per speed, over
+    ``band_hz``; ``per_actuator`` splits it by force/torque pair."""
+
+    speeds: np.ndarray
+    band_hz: tuple
+    watts: np.ndarray
+    per_actuator: dict
+
+    @property
+    def hp(self) -> np.ndarray:
+        return self.watts / HP
+
+    def to_dict(self) -> dict:
+        return {"speeds_m_s": self.speeds.tolist(), "band_hz": list(self.band_hz),
+                "watts": self.watts.tolist(), "hp": self.hp.tolist(),
+                "per_actuator_watts": {k: v.tolist() for k, v in self.per_actuator.items()}}
+
+
+def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 4000,
+                  roughness: float = DEFAULT_ROUGHNESS) -> ControlPower:
+    """P = Σ E[u_i · v_i] with u the actuator effort (F_bc or T_bc = U q) and v the
+    velocity it works through on the truck relative to the carbody (ẏ_b − ẏ_cb or
+    φ̇_b − φ̇_c): by Eq. 6.7.2, Φ_P = Φ_rail · Re(H_u H_v*), integrated over ``band_hz``
+    (default the thesis's 0.3–30 Hz) with the single-sided Φ_rail = AV/ω².  Positive:
+    the actuators supply power; a passive element would show ≤ 0.
+    """
+    model = as_model(family)
+    V = np.atleast_1d(np.asarray(speeds, dtype=float))
+    f = np.logspace(np.log10(band_hz[0]), np.log10(band_hz[1]), n_freq)
+    w = 2 * np.pi * f
+    Q, d = solve(model, V, w)
+    per = {}
+    for k, name in enumerate(model.actuators):
+        u = model.outputs[name.replace("_bc", "_act")]
+        r = model.G[:, k]                                  # the relative coordinate it acts on
+        z = np.zeros(model.n_dof)
+        vel = Output("v", "", "", z, r, z, np.zeros(len(model.rail_inputs)))
+        Hu = output_response(u, Q, d, w)[..., 0]
+        Hv = output_response(vel, Q, d, w)[..., 0]
+        integrand = np.real(Hu * np.conj(Hv)) * rail_psd(w[None, :], V[:, None], roughness)
+        per[name] = np.trapezoid(integrand, w, axis=-1)
+    total = sum(per.values())
+    return ControlPower(V, tuple(band_hz), np.asarray(total), per)

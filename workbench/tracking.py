@@ -1,0 +1,102 @@
+"""RMS tracking error on random track (thesis §4.4, Eq. 4.4.3; Figs. 4-11, 5-7, 7-7, 8-5)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import sici
+
+from plants import ModelError
+
+from .family import as_model
+from .response import output_rows, rail_response
+from .ride import DEFAULT_ROUGHNESS
+
+
+def _tail(o, offsets, V, W):
+    """∫_W^∞ |w_row·e^{-jωx/V}|² /ω² dω, exactly: Σ_kl c_k c_l ∫ cos(ω Δt_kl)/ω² dω,
+    with ∫_W^∞ cos(aω)/ω² dω = cos(aW)/W − a(π/2 − Si(aW))."""
+    c = o.w_row
+    t = offsets / V
+    total = 0.0
+    for k in np.flatnonzero(c):
+        for l in np.flatnonzero(c):
+            a = abs(t[k] - t[l])
+            si, _ = sici(a * W)
+            total += c[k] * c[l] * (np.cos(a * W) / W - a * (np.pi / 2 - si))
+    return total
+
+
+@dataclass(frozen=True)
+class TrackingError:
+    """RMS tracking error (m) per speed (m/s) for ``output``; ``rel_accuracy`` is the
+    achieved relative accuracy of each integral (stated, checked by grid doubling)."""
+
+    speeds: np.ndarray
+    rms_m: np.ndarray
+    output: str
+    rel_accuracy: np.ndarray
+    roughness_m: float
+
+    @property
+    def rms_inch(self) -> np.ndarray:
+        return self.rms_m / 0.0254
+
+    def to_dict(self) -> dict:
+        return {"speeds_m_s": self.speeds.tolist(), "rms_m": self.rms_m.tolist(),
+                "rms_inch": self.rms_inch.tolist(), "output": self.output,
+                "rel_accuracy": self.rel_accuracy.tolist(), "roughness_m": self.roughness_m}
+
+
+def rms_tracking_error(family, speeds, *, output: str = "te", roughness: float = DEFAULT_ROUGHNESS,
+                       rtol: float = 1e-4, max_doublings: int = 6) -> TrackingError:
+    """RMS of truck-centre tracking error (Eq. 4.4.3) against Φ = AV/ω², over 0…∞.
+
+    The integral σ² = ∫₀^∞ |G_TE(jω)|² AV/ω² dω is split at ω_lo and ω_hi:
+
+    * [0, ω_lo]: G_TE(jω) ~ jω·G'(0), so the integrand tends to a constant; the piece
+      is that constant times ω_lo (ω_lo = 1e-3 rad/s: < 1e-6 of the total here);
+    * [ω_lo, ω_hi]: log-spaced trapezoid in log ω, the grid doubled until two
+      successive results agree to ``rtol``;
+    * [ω_hi, ∞): the truck no longer follows (|y_b/y_rf| → 0 as 1/ω), leaving the
+      pure-delay term −(w_f + w_r)/2, integrated in closed form (sine integral);
+      ω_hi is raised until the truck's own share there is below rtol/10.
+
+    Raises :class:`ModelError` if ``rtol`` is not reached (e.g. an unstable speed,
+    where the RMS is unbounded).
+    """
+    model = as_model(family)
+    o = output_rows(model, output)
+    if o.unit != "m" or not np.any(o.w_row):
+        raise ModelError(f"output {o.name!r} is not a tracking error (expected te, te1, te2)")
+    V = np.atleast_1d(np.asarray(speeds, dtype=float))
+    from plants.realization import system_matrix
+    abscissa = np.linalg.eigvals(system_matrix(model, V)).real.max(axis=-1)
+    rms, acc = np.empty(len(V)), np.empty(len(V))
+    y_only = type(o)(o.name, o.unit, "", o.q_row, o.v_row, o.a_row, 0 * o.w_row)
+    for i, v in enumerate(V):
+        if abscissa[i] >= 0:
+            raise ModelError(f"speed {v:.4g} m/s: the vehicle is unstable (max Re λ = "
+                             f"{abscissa[i]:.3g} 1/s); the RMS tracking error is unbounded")
+        w_lo, w_hi = 1e-3, 2 * np.pi * 200.0
+        for _ in range(8):                       # push ω_hi until the truck term is negligible
+            yb = np.abs(rail_response(model, y_only, [v], [w_hi])[0, 0])
+            if yb < rtol / 10:
+                break
+            w_hi *= 4
+        n, prev = 2000, None
+        for _ in range(max_doublings):
+            w = np.logspace(np.log10(w_lo), np.log10(w_hi), n)
+            G = rail_response(model, o, [v], w)[0]
+            integrand = np.abs(G) ** 2 / w**2
+            mid = np.trapezoid(integrand * w, np.log(w))
+            low = integrand[0] * w_lo
+            total = roughness * v * (low + mid + _tail(o, model.axle_offsets, v, w_hi))
+            if prev is not None and abs(total - prev) <= rtol * total:
+                break
+            prev, n = total, 2 * n
+        else:
+            raise ModelError(f"speed {v:.4g} m/s: RMS tracking error did not converge to rtol={rtol}")
+        rms[i] = np.sqrt(total)
+        acc[i] = abs(total - prev) / total
+    return TrackingError(V, rms, o.name, acc, roughness)
