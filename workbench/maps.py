@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import binary_dilation
 
 from plants import ModelError
 from plants.realization import system_matrix
@@ -102,36 +103,59 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
 
     a = np.full((nv, ns), np.nan)
     stable = np.zeros((nv, ns), dtype=bool)
-    step = max(1, int(coarse))
-    ri = np.unique(np.r_[np.arange(0, nv, step), nv - 1])
-    ci = np.unique(np.r_[np.arange(0, ns, step), ns - 1])
-    R, Cc = np.meshgrid(ri, ci, indexing="ij")
-    a[R, Cc] = _abscissa(stack, R.ravel(), Cc.ravel(), speeds).reshape(R.shape)
-    count = R.size
-    cells = [(r0, r1, c0, c1) for r0, r1 in zip(ri[:-1], ri[1:]) for c0, c1 in zip(ci[:-1], ci[1:])]
-    levels = max(1, int(np.ceil(np.log2(step))) + 1)
-    with Progress(levels, f"stability map {name} (adaptive)", progress) as bar:
-        while cells:
-            mixed = []
-            for r0, r1, c0, c1 in cells:
-                corners = a[[r0, r0, r1, r1], [c0, c1, c0, c1]] <= UNSTABLE_TOL
-                if corners.all() or not corners.any():
-                    stable[r0:r1 + 1, c0:c1 + 1] = corners[0]     # uniform cell: paint it
-                elif r1 - r0 > 1 or c1 - c0 > 1:
-                    mixed.append((r0, r1, c0, c1))
-            # split every mixed cell at its midpoints and evaluate the new lattice points
-            cells, need = [], set()
-            for r0, r1, c0, c1 in mixed:
-                rr = sorted({r0, (r0 + r1) // 2, r1})
-                cc = sorted({c0, (c0 + c1) // 2, c1})
-                need.update((r, c) for r in rr for c in cc)
-                cells += [(ra, rb, ca, cb) for ra, rb in zip(rr[:-1], rr[1:])
-                          for ca, cb in zip(cc[:-1], cc[1:])]
-            pts = np.array([rc for rc in need if np.isnan(a[rc])], dtype=int).reshape(-1, 2)
-            if len(pts):
-                a[pts[:, 0], pts[:, 1]] = _abscissa(stack, pts[:, 0], pts[:, 1], speeds)
-                count += len(pts)
+    count = 0
+
+    def lattice(n, stride):
+        return np.unique(np.r_[np.arange(0, n, stride), n - 1])
+
+    def evaluate(rr, cc):
+        """Evaluate the grid points rr × cc (a lattice) not yet known."""
+        R, C = np.meshgrid(rr, cc, indexing="ij")
+        evaluate_points(R.ravel(), C.ravel())
+
+    def evaluate_points(R, C):
+        nonlocal count
+        todo = np.isnan(a[R, C])
+        if todo.any():
+            pts = np.unique(np.stack([R[todo], C[todo]], axis=1), axis=0)
+            a[pts[:, 0], pts[:, 1]] = _abscissa(stack, pts[:, 0], pts[:, 1], speeds)
+            count += len(pts)
+
+    def evaluate_cells(mask):
+        """Evaluate the four corners of every cell in ``mask`` (one batched call)."""
+        i, j = np.nonzero(mask)
+        R = np.concatenate([rows[i], rows[i], rows[i + 1], rows[i + 1]])
+        C = np.concatenate([cols[j], cols[j + 1], cols[j], cols[j + 1]])
+        evaluate_points(R, C)
+
+    stride = 1 << max(0, int(np.floor(np.log2(max(1, int(coarse))))))
+    rows, cols = lattice(nv, stride), lattice(ns, stride)
+    evaluate(rows, cols)
+    candidate = np.ones((len(rows) - 1, len(cols) - 1), dtype=bool)
+    with Progress(int(np.log2(stride)) + 1, f"stability map {name} (adaptive)", progress) as bar:
+        while True:
+            S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
+            mixed = candidate & ((S[:-1, :-1] != S[1:, :-1]) | (S[:-1, :-1] != S[:-1, 1:])
+                                 | (S[:-1, :-1] != S[1:, 1:]))
+            # refine the mixed cells and their neighbours: a boundary that bulges into
+            # a cell next to a mixed one is caught even if that cell's corners agree
+            active = binary_dilation(mixed, np.ones((3, 3), dtype=bool)) if mixed.any() else mixed
+            missing = active & ~candidate
+            if missing.any():                              # evaluate the newly added cells' corners
+                evaluate_cells(missing)
+                S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
+            for i, j in zip(*np.nonzero(~active & candidate)):   # uniform cells: paint them
+                stable[rows[i]:rows[i + 1] + 1, cols[j]:cols[j + 1] + 1] = S[i, j]
             bar.update()
+            if stride == 1 or not active.any():
+                break
+            stride //= 2
+            fr, fc = lattice(nv, stride), lattice(ns, stride)
+            pr = np.clip(np.searchsorted(rows, fr[:-1], side="right") - 1, 0, len(rows) - 2)
+            pc = np.clip(np.searchsorted(cols, fc[:-1], side="right") - 1, 0, len(cols) - 2)
+            candidate = active[np.ix_(pr, pc)]
+            rows, cols = fr, fc
+            evaluate_cells(candidate)
     known = ~np.isnan(a)
     stable[known] = a[known] <= UNSTABLE_TOL
     return StabilityMap(name, stack.values, speeds, a, stable, "adaptive", count)
