@@ -95,12 +95,12 @@ def acceleration_psd(plant_or_family, frequency_hz, speeds=None, *, location="a_
         raise ModelError(f"location {o.name!r} is not an acceleration output")
     G = rail_response(model, o, V, w, delays=(approximation == "exact"))
     to_g2hz = 2 * np.pi / G_ACCEL**2
-    psd = np.abs(G) ** 2 * rail_psd(w[None, :], V[:, None], roughness) * to_g2hz
+    psd = (G.real**2 + G.imag**2) * (rail_psd(w, 1.0, roughness) * to_g2hz)[None, :] * V[:, None]
     p = model.params
     tau = p.wheelbase / V[:, None]
-    lfa = roughness * V[:, None] * w[None, :] ** 2 * to_g2hz + 0 * psd
+    lfa = roughness * V[:, None] * w[None, :] ** 2 * to_g2hz
     hfe = (roughness / V[:, None]) * (4 * p.f * p.B_c / (p.m_b * p.m_c)) ** 2 / w[None, :] ** 2 * to_g2hz
-    hfa = hfe * np.abs((1 + np.exp(-1j * w[None, :] * tau)) / 2) ** 2
+    hfa = hfe * np.cos(w[None, :] * tau / 2) ** 2                     # |(1+e^{-jωτ})/2|²
     nodes = [list((2 * np.arange(int(f.max() * 4 * p.k * p.h / v) // 2 + 1) + 1) * v / (4 * p.k * p.h))
              for v in V]
     nodes = [[x for x in n if x <= f.max()] for n in nodes]
