@@ -1,0 +1,118 @@
+"""Views of analysis results (matplotlib).  Each function draws one result object and
+returns the ``Figure``; nothing here computes physics.  Importing this module is the
+only way the workbench touches matplotlib (Agg backend, no screen needed)."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MPH = 0.44704
+
+
+def plot_asd(asd, *, goals=(), asymptotes=True, title=None):
+    """Carbody ASD (g²/Hz) against frequency (Hz), one curve per speed, with LFA, HFE
+    (Eqs. 4.2.2, 4.2.6) and any ride goals (with their provenance in the legend)."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for i, v in enumerate(asd.speeds):
+        line, = ax.loglog(asd.frequency_hz, asd.psd[i], label=f"{v / MPH:.0f} mph")
+        if asymptotes:
+            ax.loglog(asd.frequency_hz, asd.lfa[i], ":", color=line.get_color(), lw=0.8)
+            ax.loglog(asd.frequency_hz, asd.hfe[i], "--", color=line.get_color(), lw=0.8)
+    for g in goals:
+        ax.loglog(g.frequency_hz, g.psd_g2_per_hz, "k-", lw=1.5, label=f"goal: {g.name} ({g.provenance})")
+    lo, hi = np.nanmin(asd.psd[asd.psd > 0]), np.nanmax(asd.psd)
+    ax.set_ylim(lo / 3, hi * 10)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"lateral acceleration PSD at {asd.location} [g²/Hz]")
+    ax.set_title(title or f"Carbody ASD ({asd.approximation}); dotted LFA, dashed HFE")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_root_locus(rl, *, title=None, mark=None):
+    """Branches of a :class:`~workbench.RootLocus` in the s-plane; start (o) and end (x)
+    of each branch; ``mark`` = indices of branches to highlight (e.g. hunting modes)."""
+    fig, ax = plt.subplots(figsize=(6, 5))
+    for b in range(rl.poles.shape[1]):
+        p = rl.poles[:, b]
+        if np.all(np.abs(p) > 80) and np.all(np.abs(p.imag) < 1e-6):
+            continue                                      # fast real creep poles: off scale
+        hl = mark is not None and b in mark
+        line, = ax.plot(p.real, p.imag, lw=2.0 if hl else 1.0,
+                        label=f"{rl.labels[b]}" if hl else None)
+        ax.plot(p.real[0], p.imag[0], "o", color=line.get_color(), ms=4)
+        ax.plot(p.real[-1], p.imag[-1], "x", color=line.get_color(), ms=5)
+    ax.axvline(0, color="k", lw=0.6)
+    ax.set_xlabel("Re s [1/s]")
+    ax.set_ylabel("Im s [rad/s]")
+    where = f" at {rl.speed_m_s / MPH:.0f} mph" if rl.speed_m_s else ""
+    ax.set_title(title or f"Root locus against {rl.param} "
+                 f"({rl.values[0]:.3g} → {rl.values[-1]:.3g}){where}")
+    ax.grid(True, lw=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_stability_map(smap, *, value_label=None, title=None):
+    """Unstable region (shaded) over parameter × speed (ft/s, as the thesis plots)."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    V = smap.speeds / 0.3048
+    ax.contourf(V, smap.values, (~smap.stable).astype(float), levels=[0.5, 1.5], colors=["0.7"])
+    ax.contour(V, smap.values, smap.stable.astype(float), levels=[0.5], colors="k", linewidths=1)
+    ax.set_xlabel("speed V [ft/s]")
+    ax.set_ylabel(value_label or str(smap.param))
+    ax.set_title(title or f"Stability map ({smap.mode}); shaded = unstable")
+    fig.tight_layout()
+    return fig
+
+
+def plot_tracking(results, *, title=None):
+    """RMS tracking error (in) against speed (mph) for ``{label: TrackingError}``."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, te in results.items():
+        ax.plot(te.speeds / MPH, te.rms_inch, label=label)
+    ax.set_xlabel("speed [mph]")
+    ax.set_ylabel("RMS tracking error [in]")
+    ax.set_title(title or "RMS tracking error (Eq. 4.4.3)")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_curving(results, *, title=None):
+    """Steady curving error y_b·R (in·ft, the thesis's Ch. 10 unit) against speed (ft/s)."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, c in results.items():
+        for s in c.trucks:
+            ax.plot(c.speeds / 0.3048, c.yR[s] / (0.0254 * 0.3048),
+                    label=f"{label}{' truck ' + s if s else ''}")
+    ax.set_xlabel("speed [ft/s]")
+    ax.set_ylabel("y_b·R [in·ft]")
+    ax.set_title(title or "Steady curving error (Eqs. 10.2.18-20)")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def plot_damping_vs_speed(speeds, damping, labels, *, title=None):
+    """Damping ratio of the least-damped mode against speed (ft/s), thesis Fig. 3-13 style."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for z, lab in zip(damping, labels):
+        ax.plot(np.asarray(speeds) / 0.3048, z, label=lab)
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel("speed [ft/s]")
+    ax.set_ylabel("damping ratio ζ")
+    ax.set_title(title or "Least-damped mode")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
