@@ -4,3 +4,6 @@ from .gains import GeneralGains
 from .steering import relative_steering, steering_scale
 
 __all__ = ["GeneralGains", "passive_asymmetric", "relative_steering", "steering_scale"]
+from .systems import close_loop, relative_steering_controller  # noqa: E402
+
+__all__ += ["close_loop", "relative_steering_controller"]

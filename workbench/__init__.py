@@ -6,6 +6,7 @@ names) with ``.to_dict()``; none draws — see :mod:`workbench.plotting`.
 from .curving import SteadyCurving, closed_form_lmo, steady_curving
 from .family import as_model
 from .maps import StabilityMap, stability_map
+from .margins import LoopMargins, broken_loop, loop_margins
 from .modes import Mode, modes
 from .power import ControlPower, control_power
 from .ride import (AccelerationPSD, RideGoal, RideIndices, acceleration_psd, load_ride_goal,
@@ -15,9 +16,9 @@ from .stability import CriticalSpeeds, critical_speeds, least_damped, spectral_a
 from .tracking import TrackingError, rms_tracking_error
 
 __all__ = [
-    "AccelerationPSD", "ControlPower", "CriticalSpeeds", "Mode", "RideGoal", "RideIndices",
+    "AccelerationPSD", "ControlPower", "CriticalSpeeds", "LoopMargins", "Mode", "RideGoal", "RideIndices",
     "RootLocus", "StabilityMap", "SteadyCurving", "TrackingError",
-    "acceleration_psd", "as_model", "closed_form_lmo", "control_power", "critical_speeds",
+    "acceleration_psd", "as_model", "broken_loop", "loop_margins", "closed_form_lmo", "control_power", "critical_speeds",
     "least_damped", "load_ride_goal", "modes", "rail_psd", "ride_indices", "rms_tracking_error",
     "root_locus", "siso_loop", "spectral_abscissa", "stability_map", "steady_curving",
     "track_branches",
