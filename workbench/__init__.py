@@ -13,12 +13,13 @@ from .ride import (AccelerationPSD, RideGoal, RideIndices, acceleration_psd, loa
                    rail_psd, ride_indices)
 from .rootlocus import RootLocus, root_locus, siso_loop, track_branches
 from .stability import CriticalSpeeds, critical_speeds, least_damped, spectral_abscissa
+from .summary import DesignSummary, design_summary
 from .tracking import TrackingError, rms_tracking_error
 
 __all__ = [
-    "AccelerationPSD", "ControlPower", "CriticalSpeeds", "LoopMargins", "Mode", "RideGoal", "RideIndices",
+    "AccelerationPSD", "ControlPower", "CriticalSpeeds", "DesignSummary", "LoopMargins", "Mode", "RideGoal", "RideIndices",
     "RootLocus", "StabilityMap", "SteadyCurving", "TrackingError",
-    "acceleration_psd", "as_model", "broken_loop", "loop_margins", "closed_form_lmo", "control_power", "critical_speeds",
+    "acceleration_psd", "as_model", "broken_loop", "design_summary", "loop_margins", "closed_form_lmo", "control_power", "critical_speeds",
     "least_damped", "load_ride_goal", "modes", "rail_psd", "ride_indices", "rms_tracking_error",
     "root_locus", "siso_loop", "spectral_abscissa", "stability_map", "steady_curving",
     "track_branches",
