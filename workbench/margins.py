@@ -81,6 +81,16 @@ class LoopMargins:
         return dataclasses.asdict(self)
 
 
+def siso_response(sys, omega) -> np.ndarray:
+    """C (jωI − A)⁻¹ B + D of a SISO state space at ``omega`` (rad/s), one batched solve."""
+    w = np.asarray(omega, dtype=float)
+    A, B, C, D = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
+    n = A.shape[0]
+    Z = 1j * w[:, None, None] * np.eye(n) - A
+    X = np.linalg.solve(Z, np.broadcast_to(B[:, :1], (len(w), n, 1)))
+    return (C[:1] @ X)[:, 0, 0] + D[0, 0]
+
+
 def _crossings(x, y):
     """Indices i where y changes sign between i and i+1, with the interpolated x."""
     i = np.flatnonzero(np.sign(y[1:]) != np.sign(y[:-1]))
@@ -96,7 +106,7 @@ def loop_margins(family, speed, actuator: str = "T_bc", *, omega=None) -> LoopMa
     speed = speed_to_si(speed)
     L, open_model = broken_loop(family, speed, actuator)
     w = np.logspace(-3, 4, 40000) if omega is None else np.asarray(omega, dtype=float)
-    H = np.asarray(L.frequency_response(w).complex).reshape(-1)
+    H = siso_response(L, w)
     # Nyquist: winding of 1 + L over ω from −∞ to ∞ (conjugate symmetry), L proper
     ret = 1 + np.concatenate([np.conj(H[::-1]), H])
     winding = np.sum(np.diff(np.unwrap(np.angle(ret)))) / (2 * np.pi)

@@ -8,6 +8,16 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import FuncFormatter, NullFormatter  # noqa: E402
+
+
+def _plain_log_labels(*axes):
+    """Plain tick labels on log axes (mathtext labels are slow to render)."""
+    for ax in axes:
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log":
+                axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                axis.set_minor_formatter(NullFormatter())
 
 MPH = 0.44704
 
@@ -28,7 +38,8 @@ def plot_asd(asd, *, goals=(), asymptotes=True, title=None):
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"lateral acceleration PSD at {asd.location} [g²/Hz]")
     ax.set_title(title or f"Carbody ASD ({asd.approximation}); dotted LFA, dashed HFE")
-    ax.grid(True, which="both", lw=0.3)
+    _plain_log_labels(ax)
+    ax.grid(True, lw=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
@@ -116,3 +127,42 @@ def plot_damping_vs_speed(speeds, damping, labels, *, title=None):
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def plot_loop(omega, responses, *, title=None):
+    """Bode (magnitude, phase) and Nyquist plots of loop frequency responses at ``omega``
+    (rad/s); ``responses`` maps a label (e.g. the speed) to the complex response.  The
+    −1 point is marked.  Returns the Figure."""
+    fig, axs = plt.subplots(1, 3, figsize=(11, 3.6))
+    f = np.asarray(omega) / (2 * np.pi)
+    r = 2.0
+    for label, H in responses.items():
+        H = np.asarray(H)
+        line, = axs[0].loglog(f, np.abs(H), label=label)
+        axs[1].semilogx(f, np.degrees(np.unwrap(np.angle(H))), color=line.get_color())
+        axs[2].plot(H.real, H.imag, lw=1, color=line.get_color())
+        axs[2].plot(H.real, -H.imag, lw=0.8, ls="--", color=line.get_color())
+        r = max(r, min(10.0, float(np.nanmax(np.abs(H)))))
+    axs[0].axhline(1, color="k", lw=0.6)
+    axs[0].set_xlabel("frequency [Hz]")
+    axs[0].set_ylabel("|L|")
+    axs[0].legend(fontsize=7)
+    axs[1].set_xlabel("frequency [Hz]")
+    axs[1].set_ylabel("phase of L [deg]")
+    axs[2].plot([-1], [0], "r+", ms=10)
+    axs[2].set_xlim(-r, r)
+    axs[2].set_ylim(-r, r)
+    axs[2].set_xlabel("Re L")
+    axs[2].set_ylabel("Im L")
+    for ax in axs:
+        ax.grid(True, lw=0.3)
+    _plain_log_labels(*axs)
+    fig.suptitle(title or "Loop at the actuator: Bode and Nyquist")
+    fig.tight_layout()
+    return fig
+
+
+def save(fig, path):
+    """Save a figure as PNG without time-dependent metadata, and close it."""
+    fig.savefig(path, dpi=72, metadata={"Software": None}, pil_kwargs={"compress_level": 1})
+    plt.close(fig)

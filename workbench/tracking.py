@@ -84,12 +84,19 @@ def rms_tracking_error(family, speeds, *, output: str = "te", roughness: float =
             if yb < rtol / 10:
                 break
             w_hi *= 4
+        # points packed around each lightly damped pole: ω = Im λ + |Re λ| tan θ resolves
+        # a resonance of any sharpness with a fixed number of points
+        lam = np.linalg.eigvals(system_matrix(model, v))
+        lam = lam[(lam.imag > 0) & (lam.imag > w_lo) & (lam.imag < w_hi)]
         n, prev = 2000, None
         for _ in range(max_doublings):
-            w = np.logspace(np.log10(w_lo), np.log10(w_hi), n)
+            th = np.linspace(-1.55, 1.55, n // 10)
+            extra = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(th)[None, :]).ravel()
+            extra = extra[(extra > w_lo) & (extra < w_hi)]
+            w = np.unique(np.concatenate([np.logspace(np.log10(w_lo), np.log10(w_hi), n), extra]))
             G = rail_response(model, o, [v], w)[0]
             integrand = np.abs(G) ** 2 / w**2
-            mid = np.trapezoid(integrand * w, np.log(w))
+            mid = np.trapezoid(integrand, w)
             low = integrand[0] * w_lo
             total = roughness * v * (low + mid + _tail(o, model.axle_offsets, v, w_hi))
             if prev is not None and abs(total - prev) <= rtol * total:
