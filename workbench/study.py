@@ -200,7 +200,8 @@ def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | N
                 plants.assemble(**fam)
             except ModelError as exc:
                 raise _err(where, path, str(exc)) from None
-            mname = m.get("name") or f"{truck.upper()}-{fam['carbody'].upper()}"
+            mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
+                                      + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
             designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv))
     goals = []
     from .ride import load_ride_goal

@@ -107,6 +107,27 @@ def _figures(design, res, objs, study, figdir, slug):
         plotting.save(fig, figdir / name)
         out[key] = f"figures/{name}"
 
+    sec = set(study.sections)
+    if "root_locus" in sec:
+        _root_loci(design, study, V, put)
+    if "map" in sec:
+        _map(design, put)
+    if "asd" in sec:
+        put("asd", plotting.plot_asd(objs["asd"], goals=study.ride_goals,
+                                     title=f"{design.name}: ASD at {res['location']}"))
+    if "tracking" in sec and objs["tracking"] is not None:
+        put("tracking", plotting.plot_tracking({design.name: objs["tracking"]}))
+    if "curving" in sec and objs["curving"] is not None:
+        Vc = np.linspace(0.5, study.speed_range[1], 60)
+        put("curving", plotting.plot_curving({design.name: steady_curving(model, Vc)}))
+    if "margins" in sec and objs.get("loops"):
+        put("loop", plotting.plot_loop(
+            LOOP_W, {f"{v / MPH:.0f} mph": siso_response(L, LOOP_W) for v, L in zip(V, objs["loops"])},
+            title=f"{design.name}: loop broken at {objs['actuator']}"))
+    return out
+
+
+def _root_loci(design, study, V, put):
     Vl = np.linspace(study.speed_range[0], study.speed_range[1], 80)
     rl = root_locus(design.family, "speed", Vl)
     hunting = [b for b in range(rl.poles.shape[1]) if "hunting" in rl.labels[b] or "yaw" in rl.labels[b]]
@@ -119,6 +140,10 @@ def _figures(design, res, objs, study, figdir, slug):
         osc = [b for b in range(rg.poles.shape[1]) if np.any(np.abs(rg.poles[:, b].imag) > 1e-6)]
         put("rootlocus-gain", plotting.plot_root_locus(rg, mark=osc[:4],
                                                        title=f"{design.name}: poles against ε1 at {V[0] / MPH:.0f} mph"))
+
+
+def _map(design, put):
+    if design.gain_param:
         smap = stability_map(design.family | {"gains": None, "eps": tuple(design.controller["eps"])},
                              "eps1", np.linspace(0, 11, 56), np.linspace(1.0, 800 * FT, 160),
                              mode="adaptive", progress=False)
@@ -130,17 +155,6 @@ def _figures(design, res, objs, study, figdir, slug):
                              mode="adaptive", progress=False)
         label = "K_b [N·m/rad]"
     put("map", plotting.plot_stability_map(smap, value_label=label, title=f"{design.name}: stability map"))
-    put("asd", plotting.plot_asd(objs["asd"], goals=study.ride_goals, title=f"{design.name}: ASD at {res['location']}"))
-    if objs["tracking"] is not None:
-        put("tracking", plotting.plot_tracking({design.name: objs["tracking"]}))
-    if objs["curving"] is not None:
-        Vc = np.linspace(0.5, study.speed_range[1], 60)
-        put("curving", plotting.plot_curving({design.name: steady_curving(model, Vc)}))
-    if objs.get("loops"):
-        put("loop", plotting.plot_loop(
-            LOOP_W, {f"{v / MPH:.0f} mph": siso_response(L, LOOP_W) for v, L in zip(V, objs["loops"])},
-            title=f"{design.name}: loop broken at {objs['actuator']}"))
-    return out
 
 
 def _design_md(res, figs, study):
@@ -151,6 +165,7 @@ def _design_md(res, figs, study):
               + ("Gains: " + ", ".join(f"{k} = {fmt(v)}" for k, v in res["gains"].items())
                  if res["gains"] else "No controller gains."))
     md.append("")
+    sec = set(study.sections)
     cs = res["critical"]
     rows = [[fmt(c["speed_m_s"]), fmt(c["speed_ft_s"]), fmt(c["speed_mph"]), c["direction"],
              c["mode"]["label"], fmt(c["mode"]["frequency_hz"])] for c in cs["crossings"]]
@@ -160,18 +175,28 @@ def _design_md(res, figs, study):
     md.append(_table(["V [m/s]", "V [ft/s]", "V [mph]", "stability", "mode", "f [Hz]"], rows)
               if rows else "No stability change in the range.")
     md.append("")
-    md.append("### Root loci and stability map")
-    md.append("")
+    if {"root_locus", "map"} & sec:
+        md.append("### Root loci and stability map")
+        md.append("")
     for key, cap in (("rootlocus-speed", "poles against speed (hunting modes highlighted)"),
                      ("rootlocus-gain", "poles against the controller gain ε1"),
                      ("map", "stability map (shaded: unstable)")):
         if key in figs:
             md.append(f"![{cap}]({figs[key]})")
             md.append("")
-    md.append("### Ride quality")
-    md.append("")
-    md.append(f"![carbody ASD]({figs['asd']})")
-    md.append("")
+    if {"asd", "ride"} & sec:
+        md += _ride_md(res, figs)
+    if {"tracking", "curving", "power"} & sec:
+        md += _tracking_md(res, figs)
+    if "margins" in sec and res.get("margins"):
+        md += _margins_md(res, figs)
+    return md
+
+
+def _ride_md(res, figs):
+    md = ["### Ride quality", ""]
+    if "asd" in figs:
+        md += [f"![carbody ASD]({figs['asd']})", ""]
     rows = []
     for r in res["speeds"]:
         if r["stable"]:
@@ -182,8 +207,11 @@ def _design_md(res, figs, study):
     md.append(_table(["V [mph]", "ASD peak 0.3–5 Hz [Hz]", "peak [g²/Hz]", "RMS 0.3–30 Hz [g]",
                       "ISO 2631 a_w [m/s²]", "ISO wording", "Sperling W_z"], rows))
     md.append("")
-    md.append("### Tracking, curving and control power")
-    md.append("")
+    return md
+
+
+def _tracking_md(res, figs):
+    md = ["### Tracking, curving and control power", ""]
     for key in ("tracking", "curving"):
         if key in figs:
             md.append(f"![{key}]({figs[key]})")
@@ -200,18 +228,20 @@ def _design_md(res, figs, study):
     md.append(_table(["V [mph]", "RMS tracking error [in]", "steady curving y_b·R [in·ft]",
                       "control power 0.3–30 Hz [hp]"], rows))
     md.append("")
-    if res.get("margins"):
-        md.append("### Loop margins at the actuator")
-        md.append("")
-        rows = [[fmt(m["speed_m_s"] / MPH, 3), fmt(m["gain_margin_upper"]), fmt(m["gain_margin_lower"]),
-                 fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
-                 fmt(m["disk_alpha"]), f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}",
-                 fmt(m["nyquist_consistent"])] for m in res["margins"]]
-        md.append(_table(["V [mph]", "GM upper", "GM lower", "PM [deg]", "ω_gc [rad/s]",
-                          "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
-        md.append("")
-        md.append(f"![Bode and Nyquist of the loop at each speed]({figs['loop']})")
-        md.append("")
+    return md
+
+
+def _margins_md(res, figs):
+    md = ["### Loop margins at the actuator", ""]
+    rows = [[fmt(m["speed_m_s"] / MPH, 3), fmt(m["gain_margin_upper"]), fmt(m["gain_margin_lower"]),
+             fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
+             fmt(m["disk_alpha"]), f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}",
+             fmt(m["nyquist_consistent"])] for m in res["margins"]]
+    md.append(_table(["V [mph]", "GM upper", "GM lower", "PM [deg]", "ω_gc [rad/s]",
+                      "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
+    md.append("")
+    if "loop" in figs:
+        md += [f"![Bode and Nyquist of the loop at each speed]({figs['loop']})", ""]
     return md
 
 
