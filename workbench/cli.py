@@ -47,7 +47,8 @@ def cmd_report(args):
     study = _study(args)
     out = write_report(study, args.output, force=args.force, progress=None if args.progress else False,
                        timestamp=args.timestamp)
-    print(f"wrote {out}/report.md ({len(study.designs)} designs)")
+    name = "replication.md" if "replication" in study.sections else "report.md"
+    print(f"wrote {out}/{name}")
 
 
 def cmd_stability(args):

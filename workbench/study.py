@@ -14,7 +14,7 @@ from plants import ModelError, ParameterError
 from plants.units import speed_to_si
 
 SECTIONS = ("stability", "root_locus", "map", "asd", "ride", "tracking", "curving", "power",
-            "margins", "comparison")
+            "margins", "comparison", "replication")
 CONTROLLER_TYPES = ("none", "relative_steering", "passive_asymmetric", "gains")
 
 
@@ -29,7 +29,7 @@ DEFAULT_STUDY = {
         "title": "Thesis baseline vehicle: passive, relative steering and passive asymmetric",
         "speeds": ["100 mph", "150 mph", "200 mph"],
         "speed_range": ["1 m/s", "150 m/s"],
-        "sections": list(SECTIONS),
+        "sections": [s for s in SECTIONS if s != "replication"],
     },
     "vehicle": {"preset": "thesis_baseline"},
     "models": [
@@ -141,7 +141,7 @@ def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | N
     rng = _speeds(st.get("speed_range", ["1 m/s", "150 m/s"]), where, "study.speed_range")
     if len(rng) != 2 or not rng[0] < rng[1]:
         raise _err(where, "study.speed_range", "expected [low, high] with low < high")
-    sections = st.get("sections", list(SECTIONS))
+    sections = st.get("sections", [s for s in SECTIONS if s != "replication"])
     for i, s in enumerate(sections):
         if s not in SECTIONS:
             raise _err(where, f"study.sections[{i}]", f"unknown section {s!r}; expected {list(SECTIONS)}")

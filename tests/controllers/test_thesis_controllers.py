@@ -164,7 +164,7 @@ def test_asymmetry_raises_curving_error_iff_d1_below_threshold(baseline):
 def test_claim_17_example_vehicle(baseline, example_vehicle):
     """The thesis: example vehicle V_c = 292 ft/s vs baseline 294 (B_b lowers V_c).  Our
     model gives the example vehicle within 5 % of 292 ft/s but *above* the baseline — the
-    discrepancy is recorded in reports/replication_notes.md."""
+    discrepancy is recorded in reports/thesis_replication/replication.md."""
     ve = _crossings(dict(params=example_vehicle)).first_loss / FT
     vb = _crossings(dict(params=baseline)).first_loss / FT
     print(f"example vehicle {ve:.1f} ft/s, baseline {vb:.1f} ft/s")

@@ -314,7 +314,11 @@ def _provenance_md(study):
 def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) -> Path:
     """Compute every design of ``study`` and write ``report.md``, ``numbers.json`` and
     ``figures/*.png`` into ``out_dir`` (safely, see :mod:`workbench.report.writer`).
-    The Markdown is byte-identical for the same study unless ``timestamp`` is given."""
+    The Markdown is byte-identical for the same study unless ``timestamp`` is given.
+    A study whose sections include 'replication' writes the thesis replication report."""
+    if "replication" in study.sections:
+        from .replication import write_replication
+        return write_replication(study, out_dir, force=force, progress=progress)
     with staged_directory(out_dir, force=force) as tmp:
         figdir = tmp / "figures"
         figdir.mkdir()
