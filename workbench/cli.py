@@ -45,7 +45,7 @@ def _emit(args, data, text):
 def cmd_report(args):
     from .report import write_report
     study = _study(args)
-    out = write_report(study, args.output, force=args.force, progress=None if args.progress else False,
+    out = write_report(study, args.output, force=args.force, progress=False if args.no_progress else None,
                        timestamp=args.timestamp)
     name = "replication.md" if "replication" in study.sections else "report.md"
     print(f"wrote {out}/{name}")
@@ -126,7 +126,7 @@ def cmd_sweep(args):
                 raise ValueError(f"--param {args.param}: design {d.name!r} has no relative-steering gains")
             fam = fam | {"gains": None, "eps": tuple(d.controller["eps"])}
         smap = stability_map(fam, args.param, values, speeds, mode=args.mode,
-                             progress=None if args.progress else False)
+                             progress=False if args.no_progress else None)
         bounds = [{"value": float(v), "changes": [{"between_m_s": [a, b], "direction": dd}
                                                   for a, b, dd in smap.boundary_speeds(i)]}
                   for i, v in enumerate(values)]
@@ -200,7 +200,7 @@ def build_parser():
     p.add_argument("-o", "--output", default="report", help="output directory (default ./report)")
     p.add_argument("--force", action="store_true", help="replace an existing report directory")
     p.add_argument("--timestamp", default=None, help="text of a generation stamp to include (default none)")
-    p.add_argument("--progress", action="store_true", help="progress bar on a terminal")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar (it shows only on a terminal)")
     p.set_defaults(func=cmd_report)
     p = sub.add_parser("stability", help="critical speeds and least-damped modes")
     common(p)
@@ -219,7 +219,7 @@ def build_parser():
     p.add_argument("--values", required=True, help="LOW:HIGH:COUNT (SI)")
     p.add_argument("--speeds", default="1:240:120", help="LOW:HIGH:COUNT in m/s")
     p.add_argument("--mode", choices=["full", "adaptive"], default="adaptive")
-    p.add_argument("--progress", action="store_true", help="progress bar on a terminal")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar (it shows only on a terminal)")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("margins", help="loop margins at the actuator")
     common(p)

@@ -86,15 +86,18 @@ def test_help_for_each_subcommand(capsys):
     ("[study]\nspeeds = ['-5 mph']\n", "study.speeds[0]"),
     ("[vehicle]\npreset = 'nope'\n", "vehicle.preset"),
 ])
-def test_bad_study_file(tmp_path, capsys, text, where):
+@pytest.mark.parametrize("sub", ["stability", "asd", "margins", "report", "sweep"])
+def test_bad_study_file(tmp_path, capsys, text, where, sub):
     path = tmp_path / "bad.toml"
     path.write_text(text)
-    code, out, err = run(capsys, "stability", str(path))
+    extra = {"report": ["-o", str(tmp_path / "out")], "sweep": ["--values", "0:1:2"]}.get(sub, [])
+    code, out, err = run(capsys, sub, str(path), *extra)
     assert code == 2
     assert err.startswith("railwb: error: ") and str(path) in err and where in err
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
     with pytest.raises(StudyError):
-        main(["stability", str(path), "--debug"])
+        main([sub, str(path), "--debug", *extra])
 
 
 def test_bad_arguments_exit_nonzero(capsys):
