@@ -84,49 +84,44 @@ def plot_stability_map(smap, *, value_label=None, title=None):
     return fig
 
 
-def plot_tracking(results, *, title=None):
-    """RMS tracking error (in) against speed (mph) for ``{label: TrackingError}``."""
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for label, te in results.items():
-        ax.plot(te.speeds / MPH, te.rms_inch, label=label)
-    ax.set_xlabel("speed [mph]")
-    ax.set_ylabel("RMS tracking error [in]")
-    ax.set_title(title or "RMS tracking error (Eq. 4.4.3)")
+def line_figure(curves, *, xlabel, ylabel, title, log=False, hline=None):
+    """One axes of labelled curves ``[(x, y, label), …]``; ``log`` for log-log axes,
+    ``hline`` draws a reference line.  Returns the Figure."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for x, y, label in curves:
+        (ax.loglog if log else ax.plot)(x, y, label=label)
+    if hline is not None:
+        ax.axhline(hline, color="k", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=7)
+    _plain_log_labels(ax)
     fig.tight_layout()
     return fig
+
+
+def plot_tracking(results, *, title=None):
+    """RMS tracking error (in) against speed (mph) for ``{label: TrackingError}``."""
+    return line_figure([(te.speeds / MPH, te.rms_inch, label) for label, te in results.items()],
+                       xlabel="speed [mph]", ylabel="RMS tracking error [in]",
+                       title=title or "RMS tracking error (Eq. 4.4.3)")
 
 
 def plot_curving(results, *, title=None):
     """Steady curving error y_b·R (in·ft, the thesis's Ch. 10 unit) against speed (ft/s)."""
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for label, c in results.items():
-        for s in c.trucks:
-            ax.plot(c.speeds / 0.3048, c.yR[s] / (0.0254 * 0.3048),
-                    label=f"{label}{' truck ' + s if s else ''}")
-    ax.set_xlabel("speed [ft/s]")
-    ax.set_ylabel("y_b·R [in·ft]")
-    ax.set_title(title or "Steady curving error (Eqs. 10.2.18-20)")
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    return fig
+    curves = [(c.speeds / 0.3048, c.yR[s] / (0.0254 * 0.3048), f"{label}{' truck ' + s if s else ''}")
+              for label, c in results.items() for s in c.trucks]
+    return line_figure(curves, xlabel="speed [ft/s]", ylabel="y_b·R [in·ft]",
+                       title=title or "Steady curving error (Eqs. 10.2.18-20)")
 
 
 def plot_damping_vs_speed(speeds, damping, labels, *, title=None):
     """Damping ratio of the least-damped mode against speed (ft/s), thesis Fig. 3-13 style."""
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for z, lab in zip(damping, labels):
-        ax.plot(np.asarray(speeds) / 0.3048, z, label=lab)
-    ax.axhline(0, color="k", lw=0.6)
-    ax.set_xlabel("speed [ft/s]")
-    ax.set_ylabel("damping ratio ζ")
-    ax.set_title(title or "Least-damped mode")
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    return fig
+    V = np.asarray(speeds) / 0.3048
+    return line_figure([(V, z, lab) for z, lab in zip(damping, labels)], xlabel="speed [ft/s]",
+                       ylabel="damping ratio ζ", title=title or "Least-damped mode", hline=0.0)
 
 
 def plot_loop(omega, responses, *, title=None):

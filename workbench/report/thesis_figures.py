@@ -28,18 +28,10 @@ EX = plants.thesis_example_vehicle
 
 
 def _asd_fig(curves, title, loc="a_c"):
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    for label, (fam, v, location) in curves.items():
-        a = acceleration_psd(fam, F, [v], location=location or loc)
-        ax.loglog(F, a.psd[0], label=label)
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("lateral acceleration PSD [g²/Hz]")
-    ax.set_title(title)
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
-    plotting._plain_log_labels(ax)
-    fig.tight_layout()
-    return fig
+    lines = [(F, acceleration_psd(fam, F, [v], location=location or loc).psd[0], label)
+             for label, (fam, v, location) in curves.items()]
+    return plotting.line_figure(lines, xlabel="frequency [Hz]", ylabel="lateral acceleration PSD [g²/Hz]",
+                                title=title, log=True)
 
 
 def _peak(fam, v, loc="a_c", band=(0.3, 5.0)):
@@ -165,15 +157,9 @@ def fig_4_10():
     fam = dict(params=p)
     ex = acceleration_psd(fam, F, [100 * MPH]).psd[0]
     en = acceleration_psd(fam, F, [100 * MPH], approximation="envelope").psd[0]
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    ax.loglog(F, ex, label="exact delays")
-    ax.loglog(F, en, label="envelope (τ → 0)")
-    ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("PSD [g²/Hz]")
-    ax.legend(fontsize=7)
-    ax.set_title("Fig. 4-10: envelope against the full ASD, 100 mph")
-    plotting._plain_log_labels(ax)
-    fig.tight_layout()
+    fig = plotting.line_figure([(F, ex, "exact delays"), (F, en, "envelope (τ → 0)")], xlabel="frequency [Hz]",
+                               ylabel="PSD [g²/Hz]", title="Fig. 4-10: envelope against the full ASD, 100 mph",
+                               log=True)
     band = (F > 0.4) & (F < 6)
     dev = float(np.max(np.abs(np.log10(en[band] / ex[band]))))
     low = float(abs(en[0] / ex[0] - 1))
@@ -460,18 +446,10 @@ def fig_9_12():
 
 def _curving_fig(curves, title):
     V = np.linspace(0.1, 134, 80)
-    fig, ax = plt.subplots(figsize=(6, 4))
-    vals = {}
-    for lab, (p, truck, D1, D7) in curves.items():
-        y = closed_form_lmo(p, V, truck, D1, D7)[0] / (INCH * FT)
-        ax.plot(V / FT, y, label=lab)
-        vals[lab] = y
-    ax.set_xlabel("V [ft/s]")
-    ax.set_ylabel("y_b·R [in·ft]")
-    ax.set_title(title)
-    ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
+    vals = {lab: closed_form_lmo(p, V, truck, D1, D7)[0] / (INCH * FT)
+            for lab, (p, truck, D1, D7) in curves.items()}
+    fig = plotting.line_figure([(V / FT, y, lab) for lab, y in vals.items()], xlabel="V [ft/s]",
+                               ylabel="y_b·R [in·ft]", title=title)
     return fig, vals
 
 
