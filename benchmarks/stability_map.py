@@ -11,7 +11,6 @@ Targets: full ≤ 1.5 × (c); adaptive ≥ 20 × faster than (b), same boundary 
 import platform
 import time
 
-import control as ct
 import numpy as np
 
 import plants

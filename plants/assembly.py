@@ -172,7 +172,6 @@ def assemble(params: VehicleParams, carbody: str = "lmo", truck: str = "rc",
     massless = np.array([d.startswith("phi_s") for d in dofs])
     outputs = _outputs(p, carbody, sfx, dofs, rail, sensors, e)
     for k, name in enumerate(actuators):
-        z = np.zeros(n)
         unit = "N" if name.startswith("F") else "N*m"
         act = name.replace("_bc", "_act")
         outputs[act] = Output(act, unit, f"controller effort {name} = U q (Eqs. 6.2.1-6.2.2)",

@@ -1,7 +1,6 @@
 """Exact-delay responses of one output, batched over speeds and frequencies."""
 from __future__ import annotations
 
-import numpy as np
 
 from plants import ModelError
 from plants.frequency import output_response, solve

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import csv
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path

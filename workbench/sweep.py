@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import plants
 from plants import ModelError
 from plants.control_law import GAIN_NAMES
 from plants.params import field_names

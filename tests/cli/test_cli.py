@@ -9,7 +9,7 @@ import pytest
 import plants
 import workbench
 from workbench.cli import main
-from workbench.study import DEFAULT_STUDY, StudyError, load_study, parse_study
+from workbench.study import DEFAULT_STUDY, StudyError, load_study
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 MPH = 0.44704

@@ -1,6 +1,5 @@
 """Thesis controllers: gains, python-control closure, margins, and the replication claims
 (THESIS_NOTES §3, items 8–13, 17)."""
-import warnings
 
 import numpy as np
 import pytest

@@ -3,7 +3,6 @@ import math
 
 import pytest
 
-import plants
 from plants import ParameterError, VehicleParams
 from conftest import FT, INCH, MPH
 

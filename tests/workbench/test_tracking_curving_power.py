@@ -6,7 +6,7 @@ import controllers
 import plants
 import workbench
 from workbench.curving import closed_form_lmo
-from conftest import FT, INCH, MPH
+from conftest import FT, MPH
 
 
 def test_rms_tracking_error_baseline_100mph(baseline):
