@@ -57,12 +57,38 @@ class AccelerationPSD:
     hfe: np.ndarray
     nodes_hz: list
     roughness_m: float
+    model: object = field(default=None, repr=False, compare=False)
+    output: object = field(default=None, repr=False, compare=False)
+
+    def resolved(self, i: int, band_hz):
+        """(f Hz, PSD g²/Hz) at speed ``speeds[i]`` on the object's grid within ``band_hz``
+        plus points packed around every lightly damped pole there (f = (Im λ + |Re λ|·tan θ)/2π),
+        so a sharp resonance is integrated and its peak found however narrow it is."""
+        lo, hi = band_hz
+        f = self.frequency_hz[(self.frequency_hz >= lo) & (self.frequency_hz <= hi)]
+        if self.model is None:
+            return f, self.psd[i][(self.frequency_hz >= lo) & (self.frequency_hz <= hi)]
+        from plants.realization import system_matrix
+        lam = np.linalg.eigvals(system_matrix(self.model, self.speeds[i]))
+        lam = lam[(lam.imag > 0) & (np.abs(lam.real) < 0.2 * lam.imag)]
+        th = np.linspace(-1.5, 1.5, 201)
+        extra = ((lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(th)) / (2 * np.pi)).ravel()
+        f = np.unique(np.concatenate([f, extra[(extra >= lo) & (extra <= hi)], [lo, hi]]))
+        G = rail_response(self.model, self.output, [self.speeds[i]], 2 * np.pi * f,
+                          delays=(self.approximation == "exact"))[0]
+        w = 2 * np.pi * f
+        return f, (G.real**2 + G.imag**2) * rail_psd(w, self.speeds[i], self.roughness_m) * 2 * np.pi / G_ACCEL**2
 
     def peak(self, band_hz=(0.1, 100.0)):
-        """(frequency Hz, PSD g²/Hz) of the largest value in ``band_hz``, per speed."""
-        m = (self.frequency_hz >= band_hz[0]) & (self.frequency_hz <= band_hz[1])
-        idx = np.argmax(np.where(m, self.psd, -np.inf), axis=1)
-        return self.frequency_hz[idx], self.psd[np.arange(len(self.speeds)), idx]
+        """(frequency Hz, PSD g²/Hz) of the largest value in ``band_hz``, per speed, on the
+        pole-resolved grid (see :meth:`resolved`)."""
+        out_f, out_p = [], []
+        for i in range(len(self.speeds)):
+            f, p = self.resolved(i, band_hz)
+            k = int(np.argmax(p))
+            out_f.append(f[k])
+            out_p.append(p[k])
+        return np.array(out_f), np.array(out_p)
 
     def to_dict(self) -> dict:
         return {"frequency_hz": self.frequency_hz.tolist(), "speeds_m_s": self.speeds.tolist(),
@@ -103,7 +129,7 @@ def acceleration_psd(plant_or_family, frequency_hz, speeds=None, *, location="a_
     nodes = [list((2 * np.arange(int(f.max() * 4 * p.k * p.h / v) // 2 + 1) + 1) * v / (4 * p.k * p.h))
              for v in V]
     nodes = [[x for x in n if x <= f.max()] for n in nodes]
-    return AccelerationPSD(f, V, psd, o.name, approximation, lfa, hfa, hfe, nodes, roughness)
+    return AccelerationPSD(f, V, psd, o.name, approximation, lfa, hfa, hfe, nodes, roughness, model, o)
 
 
 def band_mean_square(f_hz, psd, band_hz, weight=None):
@@ -145,12 +171,24 @@ def ride_indices(asd: AccelerationPSD, band_hz=(0.3, 30.0), iso_band_hz=(0.5, 80
 
     The PSD is converted to (m/s²)²/Hz; ISO: a_w = sqrt(∫ W_d² G df) (Annex A, Eq. 1
     in the frequency domain); Sperling: W_z = (∫ B_w² G df)^(1/6.67), G in (cm/s²)²/Hz.
-    The frequency grid of ``asd`` must cover each band.
+    The frequency grid of ``asd`` must cover each band; the integrals use the
+    pole-resolved grid (:meth:`AccelerationPSD.resolved`), so lightly damped
+    resonances are integrated correctly.
     """
-    G = asd.psd * G_ACCEL**2                                     # (m/s²)²/Hz
-    ms = band_mean_square(asd.frequency_hz, G, band_hz)
-    aw = np.sqrt(band_mean_square(asd.frequency_hz, G, iso_band_hz, iso_wd))
-    wz = band_mean_square(asd.frequency_hz, G * 1e4, SPERLING_BAND_HZ, sperling_lateral) ** (1 / 6.67)
+    f0 = asd.frequency_hz
+    for band in (band_hz, iso_band_hz, SPERLING_BAND_HZ):
+        if f0[0] > band[0] * (1 + 1e-9) or f0[-1] < band[1] * (1 - 1e-9):
+            raise ModelError(f"frequency grid {f0[0]:.3g}–{f0[-1]:.3g} Hz does not cover the band "
+                             f"{band[0]}–{band[1]} Hz")
+    lo = min(band_hz[0], iso_band_hz[0], SPERLING_BAND_HZ[0])
+    hi = max(band_hz[1], iso_band_hz[1], SPERLING_BAND_HZ[1])
+    ms, aw, wz = (np.empty(len(asd.speeds)) for _ in range(3))
+    for i in range(len(asd.speeds)):
+        f, p = asd.resolved(i, (lo, hi))
+        G = p * G_ACCEL**2                                        # (m/s²)²/Hz
+        ms[i] = band_mean_square(f, G, band_hz)
+        aw[i] = np.sqrt(band_mean_square(f, G, iso_band_hz, iso_wd))
+        wz[i] = band_mean_square(f, G * 1e4, SPERLING_BAND_HZ, sperling_lateral) ** (1 / 6.67)
     return RideIndices(asd.speeds, tuple(band_hz), np.sqrt(ms), np.sqrt(ms) / G_ACCEL,
                        tuple(iso_band_hz), aw, [iso_comfort_wording(a) for a in aw], wz,
                        [sperling_wording(x) for x in wz])
@@ -184,12 +222,21 @@ class RideGoal:
         return np.where((f >= self.frequency_hz[0]) & (f <= self.frequency_hz[-1]), out, np.nan)
 
     def exceedance(self, asd: AccelerationPSD):
-        """Worst ratio ASD/goal per speed and the frequency (Hz) where it occurs."""
-        g = self(asd.frequency_hz)
-        ratio = asd.psd / g
-        ratio = np.where(np.isnan(ratio), -np.inf, ratio)
-        j = np.argmax(ratio, axis=1)
-        return ratio[np.arange(len(asd.speeds)), j], asd.frequency_hz[j]
+        """Worst ratio ASD/goal per speed and the frequency (Hz) where it occurs, over the
+        overlap of the goal's and the ASD's frequency ranges (pole-resolved grid)."""
+        lo = max(self.frequency_hz[0], asd.frequency_hz[0])
+        hi = min(self.frequency_hz[-1], asd.frequency_hz[-1])
+        if not lo < hi:
+            raise ModelError(f"ride goal {self.name!r} ({self.frequency_hz[0]:g}–{self.frequency_hz[-1]:g} Hz) "
+                             "does not overlap the ASD's frequency range")
+        worst, where = [], []
+        for i in range(len(asd.speeds)):
+            f, p = asd.resolved(i, (lo, hi))
+            ratio = p / self(f)
+            j = int(np.nanargmax(ratio))
+            worst.append(ratio[j])
+            where.append(f[j])
+        return np.array(worst), np.array(where)
 
     def to_dict(self) -> dict:
         return {"name": self.name, "provenance": self.provenance,

@@ -91,20 +91,30 @@ def test_sperling_weight_by_hand():
     np.testing.assert_allclose(sperling_lateral([1.0, 2.0]), [0.61308, 0.76466], rtol=1e-4)
 
 
-def test_ride_indices_consistency(baseline):
-    """A flat (white) acceleration spectrum has closed-form indices: RMS² = G·Δf,
-    a_w² = G ∫W_d² df, W_z^6.67 = G·1e4 ∫B_w² df — checked against the code's band
-    integrals on the ASD grid of a real plant (same grid, independent integrand)."""
-    f = np.logspace(-1, 2, 4000)
-    asd = workbench.acceleration_psd(plants.build(baseline, speed=V100), f)
+@pytest.mark.parametrize("mph", [100, 200])
+def test_ride_indices_against_brute_force(baseline, mph):
+    """RMS, ISO a_w and Sperling W_z against a plain trapezoid on a dense uniform grid
+    (plus a dense patch around the least-damped pole).  At 200 mph the RC-LMO is just
+    below V_c (ζ ≈ 3e-4): the pole-resolved integration still agrees to 0.1 %, where the
+    4,000-point log grid alone would miss most of the resonance."""
+    V = mph * MPH
+    plant = plants.build(baseline, speed=V)
+    asd = workbench.acceleration_psd(plant, np.logspace(-1, 2, 4000))
     idx = workbench.ride_indices(asd)
-    G = asd.psd[0] * 9.80665**2
-    m = (f >= 0.3) & (f <= 30)
-    assert idx.rms_m_s2[0] == pytest.approx(np.sqrt(np.trapezoid(G[m], f[m])), rel=1e-12)
+    lam = workbench.least_damped(plant).pole
+    patch = (lam.imag + abs(lam.real) * np.linspace(-200, 200, 200001)) / (2 * np.pi)
+    f = np.unique(np.concatenate([np.linspace(0.3, 80, 400001), patch[(patch > 0.3) & (patch < 80)]]))
+    G = workbench.acceleration_psd(plant, f).psd[0] * 9.80665**2
+    band = lambda lo, hi: (f >= lo) & (f <= hi)
+    m = band(0.3, 30)
+    assert idx.rms_m_s2[0] == pytest.approx(np.sqrt(np.trapezoid(G[m], f[m])), rel=1e-3)
+    m = band(0.5, 80)
+    assert idx.iso_awd_m_s2[0] == pytest.approx(np.sqrt(np.trapezoid(G[m] * iso_wd(f[m]) ** 2, f[m])), rel=1e-3)
+    m = band(0.5, 30)
+    wz = np.trapezoid(G[m] * 1e4 * sperling_lateral(f[m]) ** 2, f[m]) ** (1 / 6.67)
+    assert idx.sperling_wz[0] == pytest.approx(wz, rel=1e-3)
     assert idx.rms_g[0] == pytest.approx(idx.rms_m_s2[0] / 9.80665)
-    assert 0 < idx.iso_awd_m_s2[0] < idx.rms_m_s2[0] * 1.2
     assert idx.iso_comfort[0] == iso_comfort_wording(idx.iso_awd_m_s2[0])
-    assert 1.0 < idx.sperling_wz[0] < 4.0
 
 
 def test_iso_wording_overlaps():
