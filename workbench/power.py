@@ -7,6 +7,7 @@ import numpy as np
 
 from plants.frequency import output_response, solve
 from plants.model import Output
+from plants.realization import system_matrix
 
 from .family import as_model
 from .ride import DEFAULT_ROUGHNESS, rail_psd
@@ -34,18 +35,25 @@ class ControlPower:
                 "per_actuator_watts": {k: v.tolist() for k, v in self.per_actuator.items()}}
 
 
-def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 4000,
+def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 8000,
                   roughness: float = DEFAULT_ROUGHNESS) -> ControlPower:
     """P = Σ E[u_i · v_i] with u the actuator effort (F_bc or T_bc = U q) and v the
     velocity it works through on the truck relative to the carbody (ẏ_b − ẏ_cb or
     φ̇_b − φ̇_c): by Eq. 6.7.2, Φ_P = Φ_rail · Re(H_u H_v*), integrated over ``band_hz``
-    (default the thesis's 0.3–30 Hz) with the single-sided Φ_rail = AV/ω².  Positive:
-    the actuators supply power; a passive element would show ≤ 0.
+    (default the thesis's 0.3–30 Hz) with the single-sided Φ_rail = AV/ω², on a log grid of
+    ``n_freq`` points refined around the lightly damped poles.  Positive: the actuators
+    supply power; a passive element would show ≤ 0.
     """
     model = as_model(family)
     V = np.atleast_1d(np.asarray(speeds, dtype=float))
-    f = np.logspace(np.log10(band_hz[0]), np.log10(band_hz[1]), n_freq)
-    w = 2 * np.pi * f
+    w_lo, w_hi = 2 * np.pi * band_hz[0], 2 * np.pi * band_hz[1]
+    # log grid plus points packed around every lightly damped pole of every speed, so a
+    # sharp resonance (near a critical speed) is integrated correctly
+    lam = np.linalg.eigvals(system_matrix(model, V)).ravel()
+    lam = lam[(lam.imag > 0) & (np.abs(lam.real) < 0.2 * lam.imag)]
+    extra = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(np.linspace(-1.5, 1.5, 2001))).ravel()
+    w = np.unique(np.concatenate([np.logspace(np.log10(w_lo), np.log10(w_hi), n_freq),
+                                  extra[(extra > w_lo) & (extra < w_hi)]]))
     Q, d = solve(model, V, w)
     per = {}
     for k, name in enumerate(model.actuators):
@@ -56,6 +64,6 @@ def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 4000,
         Hu = output_response(u, Q, d, w)[..., 0]
         Hv = output_response(vel, Q, d, w)[..., 0]
         integrand = np.real(Hu * np.conj(Hv)) * rail_psd(w[None, :], V[:, None], roughness)
-        per[name] = np.trapezoid(integrand, w, axis=-1)
+        per[name] = np.trapezoid(integrand * w, np.log(w), axis=-1)      # ∫ g dω = ∫ g ω d(ln ω)
     total = sum(per.values())
     return ControlPower(V, tuple(band_hz), np.asarray(total), per)

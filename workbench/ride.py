@@ -71,7 +71,7 @@ class AccelerationPSD:
         from plants.realization import system_matrix
         lam = np.linalg.eigvals(system_matrix(self.model, self.speeds[i]))
         lam = lam[(lam.imag > 0) & (np.abs(lam.real) < 0.2 * lam.imag)]
-        th = np.linspace(-1.5, 1.5, 201)
+        th = np.linspace(-1.5, 1.5, 2001)
         extra = ((lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(th)) / (2 * np.pi)).ravel()
         f = np.unique(np.concatenate([f, extra[(extra >= lo) & (extra <= hi)], [lo, hi]]))
         G = rail_response(self.model, self.output, [self.speeds[i]], 2 * np.pi * f,

@@ -102,18 +102,14 @@ def test_control_power_zero_without_control(baseline):
     assert cp.watts[0] == 0.0
 
 
-def test_control_power_of_a_pure_damper_is_dissipation(baseline):
-    """An 'actuator' that is a lateral damper (F = -c Δv, gain D14 with D14 on ẏ_cb only is
-    absolute, so use the relative form through D14 and the passive model): power delivered
-    = -c E[Δv²] < 0, equal to -c times the band mean square of dv_rel (Eq. 6.7.2)."""
-    c = 5e4
-    # F_bc = -D14 ẏ_cb - ... is absolute; a relative damper is not in the 18-gain family,
-    # so check the sign law on the steering torque instead: T = -D3 (ẏ_b - ẏ_cb) with D3 = D4
-    fam = dict(params=baseline, gains={"D3": c, "D4": c})
-    cp = workbench.control_power(fam, [30.0])
-    f = np.logspace(np.log10(0.3), np.log10(30), 4000)
-    w = 2 * np.pi * f
-    plant = plants.build(baseline, speed=30.0, gains={"D3": c, "D4": c})
+@pytest.mark.parametrize("eps,V", [((0.0, 1.0, 0.0), 30.0), ((1.0, 1.0, 1.0), 100 * MPH)])
+def test_control_power_equals_independent_integral(baseline, eps, V):
+    """Eq. 6.7.2 by an independent path: the plant's own outputs T_act (controller torque)
+    and domega_rel (truck-carbody yaw rate), Re(H_T H_ω*)·AV/ω² integrated by a plain
+    trapezoid on a dense uniform grid over 0.3–30 Hz (1e-4)."""
+    cp = workbench.control_power(dict(params=baseline, eps=eps), [V])
+    w = 2 * np.pi * np.linspace(0.3, 30, 300001)
+    plant = plants.build(baseline, speed=V, gains=controllers.relative_steering(baseline, eps))
     fr = plant.frequency_response(w, outputs=["T_act", "domega_rel"])
-    direct = np.trapezoid(np.real(fr("T_act") * np.conj(fr("domega_rel"))) * 1.2566e-6 * FT * 30.0 / w**2, w)
-    assert cp.watts[0] == pytest.approx(direct, rel=1e-9)
+    direct = np.trapezoid(np.real(fr("T_act") * np.conj(fr("domega_rel"))) * 1.2566e-6 * FT * V / w**2, w)
+    assert cp.watts[0] == pytest.approx(direct, rel=1e-4)
