@@ -10,9 +10,10 @@ from workbench.report.claims import compute_claims
 from workbench.report.thesis_figures import FIGURES
 
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "thesis_replication"
-#: Relative tolerance for drift: the numbers come from deterministic LAPACK calls and
-#: root finding to 0.01 m/s, so 1e-6 allows only platform round-off.
-RTOL = 1e-6
+#: Relative tolerance for drift.  Critical speeds come from root finding to 0.01 m/s
+#: (1e-4 of ~90 m/s), so round-off on another BLAS could move them by that much; any
+#: change of the physics moves them far more.
+RTOL = 1e-4
 
 
 @pytest.fixture(scope="module")

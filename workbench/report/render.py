@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from plants.control_law import GAIN_UNITS
 from plants.params import field_units
 
 from .. import plotting
@@ -162,7 +163,7 @@ def _design_md(res, figs, study):
     cfg = res["config"]
     md.append(f"Model: {cfg['carbody'].upper()} carbody, {cfg['truck'].upper()} truck, "
               f"K-B-{cfg['yaw_secondary']} yaw secondary. "
-              + ("Gains: " + ", ".join(f"{k} = {fmt(v)}" for k, v in res["gains"].items())
+              + ("Gains: " + ", ".join(f"{k} = {fmt(v)} {GAIN_UNITS[k]}" for k, v in res["gains"].items())
                  if res["gains"] else "No controller gains."))
     md.append("")
     sec = set(study.sections)
