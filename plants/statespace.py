@@ -81,7 +81,9 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         that keeps that delay accurate to about 1e-3 up to ``bandwidth_hz``
         (:func:`plants.delays.auto_order`).  ``0`` drops the delays (τ → 0).
     outputs : list of str or Output, optional
-        Default: every named output realisable from ``rail_input``.
+        Default: every named output realisable from ``rail_input``; the ones left out
+        (they respond directly to the rail velocity) are listed in the returned
+        system's ``dropped_outputs``.
     inputs : list of str, optional
         Subset of ``['y_rf' (or 'v_rf'), 'F_bc…', 'T_bc…']``; default all.
     rail_input : {'y_rf', 'v_rf'}
@@ -113,7 +115,7 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
 
     all_outs = list(m.outputs) if outputs is None else (
         [outputs] if isinstance(outputs, str) else list(outputs))
-    rows_C, rows_Dr, rows_Du, names = [], [], [], []
+    rows_C, rows_Dr, rows_Du, names, dropped = [], [], [], [], []
     for name in all_outs:
         o = plant.output(name)
         Cy = o.q_row @ fo.Cq + o.v_row @ fo.Cv + o.a_row @ fo.Ca
@@ -125,7 +127,8 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         improper = rail_input == "y_rf" and np.abs(Dywd).max() > _TOL * max(np.abs(fo.Da_wd).max(), 1e-300)
         if improper:
             if outputs is None:
-                continue                                  # left out of the default set
+                dropped.append(o.name)                    # left out of the default set
+                continue
             raise ModelError(
                 f"output {o.name!r} responds directly to the rail velocity dy_rf/dt, so it has no "
                 f"proper state space from input 'y_rf'; use rail_input='v_rf'"
@@ -154,6 +157,7 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
                 states=state_names,
                 name=f"{c['carbody']}_{c['truck']}_{c['yaw_secondary']}_{plant.speed * 1000:.0f}mm_per_s")
     sys.pade_orders = tuple(orders)
+    sys.dropped_outputs = tuple(dropped)
     sys.vehicle_states = nx
     return sys
 

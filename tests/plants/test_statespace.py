@@ -70,7 +70,8 @@ def test_truck_acceleration_needs_rail_velocity_input(baseline):
     with pytest.raises(ModelError, match="v_rf"):
         plant.to_statespace(outputs=["da_rel"])
     # the default output set leaves it out rather than failing
-    assert "da_rel" not in plant.to_statespace().output_labels
+    default = plant.to_statespace()
+    assert "da_rel" not in default.output_labels and "da_rel" in default.dropped_outputs
     sys = plant.to_statespace(outputs=["da_rel", "a_c", "te"], rail_input="v_rf")
     exact = plant.frequency_response(W, outputs=["da_rel", "a_c", "te"])
     H = _ss_response(sys, W, ["da_rel", "a_c", "te"], ["v_rf"])
