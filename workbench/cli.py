@@ -117,7 +117,12 @@ def cmd_sweep(args):
     from .maps import stability_map
     study = _study(args)
     values = _range(args.values, "--values")
-    speeds = _range(args.speeds, "--speeds")
+    if args.param2:
+        if not args.values2 or args.speed is None:
+            raise ValueError("--param2 needs --values2 LOW:HIGH:COUNT and --speed (m/s)")
+        speeds, values2 = np.array([args.speed]), _range(args.values2, "--values2")
+    else:
+        speeds, values2 = _range(args.speeds, "--speeds"), None
     data, lines = [], []
     for d in _designs(study, args.design):
         fam = dict(d.family)
@@ -126,18 +131,26 @@ def cmd_sweep(args):
                 raise ValueError(f"--param {args.param}: design {d.name!r} has no relative-steering gains")
             fam = fam | {"gains": None, "eps": tuple(d.controller["eps"])}
         smap = stability_map(fam, args.param, values, speeds, mode=args.mode,
-                             progress=False if args.no_progress else None)
-        bounds = [{"value": float(v), "changes": [{"between_m_s": [a, b], "direction": dd}
-                                                  for a, b, dd in smap.boundary_speeds(i)]}
-                  for i, v in enumerate(values)]
-        data.append({"design": d.name, "param": args.param, "mode": smap.mode,
+                             progress=False if args.no_progress else None,
+                             param2=args.param2, values2=values2)
+        cols = smap.speeds if values2 is None else values2
+        unit = "m/s" if values2 is None else "(SI)"
+        bounds = []
+        for i, v in enumerate(values):
+            s_ = smap.stable[i]
+            ch = [{"between": [float(cols[j]), float(cols[j + 1])], "direction": "loses" if s_[j] else "regains"}
+                  for j in np.flatnonzero(s_[1:] != s_[:-1])]
+            bounds.append({"value": float(v), "changes": ch})
+        data.append({"design": d.name, "param": args.param, "param2": args.param2 or "speed",
+                     "columns_unit": unit, "mode": smap.mode,
                      "evaluated": smap.evaluated, "boundary": bounds,
                      "stable_fraction": float(smap.stable.mean())})
-        lines.append(f"{d.name}: {args.param} × V, {smap.evaluated} points solved, "
+        lines.append(f"{d.name}: {args.param} × {args.param2 or 'V'}, {smap.evaluated} points solved, "
                      f"{100 * smap.stable.mean():.1f} % stable")
         for b in bounds:
-            ch = ", ".join(f"{c['direction']} in {c['between_m_s'][0]:.1f}–{c['between_m_s'][1]:.1f} m/s"
-                           for c in b["changes"]) or "no change"
+            ch = ", ".join(f"{c['direction']} in {c['between'][0]:.4g}–{c['between'][1]:.4g} {unit}"
+                           for c in b["changes"]) or ("stable throughout" if smap.stable[values.tolist().index(b["value"])].all()
+                                                      else "unstable throughout")
             lines.append(f"  {args.param} = {b['value']:.4g}: {ch}")
     _emit(args, data, "\n".join(lines))
 
@@ -218,6 +231,9 @@ def build_parser():
     p.add_argument("--param", default="K_b", help="VehicleParams field, D1…D18 or eps1/eps2/eps3")
     p.add_argument("--values", required=True, help="LOW:HIGH:COUNT (SI)")
     p.add_argument("--speeds", default="1:240:120", help="LOW:HIGH:COUNT in m/s")
+    p.add_argument("--param2", default=None, help="second parameter instead of speed (map at --speed)")
+    p.add_argument("--values2", default=None, help="LOW:HIGH:COUNT of --param2 (SI)")
+    p.add_argument("--speed", type=float, default=None, help="speed of a two-parameter map, m/s")
     p.add_argument("--mode", choices=["full", "adaptive"], default="adaptive")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (it shows only on a terminal)")
     p.set_defaults(func=cmd_sweep)

@@ -1,4 +1,5 @@
-"""Stability maps over a parameter × speed plane (thesis Figs. 4-2, 7-2, 8-1, 9-7, 9-12)."""
+"""Stability maps over a parameter × speed plane, or over two parameters at one speed
+(thesis Figs. 4-2, 7-2, 8-1, 9-7, 9-12)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -16,9 +17,10 @@ from .sweep import stack_models
 
 @dataclass(frozen=True, eq=False)
 class StabilityMap:
-    """Stability over ``values`` (parameter ``param``, SI) × ``speeds`` (m/s).
+    """Stability over ``values`` (parameter ``param``, SI) × ``speeds`` (m/s) — or, for a
+    two-parameter map, × ``values2`` of ``param2`` at the single speed ``speeds[0]``.
 
-    ``abscissa[i, j]`` is max Re λ (1/s) at (values[i], speeds[j]) — NaN where the
+    ``abscissa[i, j]`` is max Re λ (1/s) at (values[i], column j) — NaN where the
     adaptive mode did not evaluate; ``stable[i, j]`` is defined everywhere.
     ``evaluated`` counts the eigenvalue problems solved.
     """
@@ -30,6 +32,8 @@ class StabilityMap:
     stable: np.ndarray
     mode: str
     evaluated: int
+    param2: str | None = None
+    values2: np.ndarray | None = None
 
     def boundary_speeds(self, i: int) -> list[tuple[float, float, str]]:
         """Cells along speed where stability changes for values[i]:
@@ -42,38 +46,59 @@ class StabilityMap:
         return out
 
     def to_dict(self) -> dict:
-        return {"param": str(self.param), "values": self.values.tolist(),
+        extra = {} if self.param2 is None else {"param2": str(self.param2), "values2": self.values2.tolist()}
+        return {"param": str(self.param), "values": self.values.tolist(), **extra,
                 "speeds_m_s": self.speeds.tolist(), "stable": self.stable.tolist(),
                 "abscissa_per_s": np.where(np.isnan(self.abscissa), None, self.abscissa).tolist(),
                 "mode": self.mode, "evaluated": self.evaluated}
 
 
-def _abscissa(stack, rows, cols, speeds):
-    """max Re λ at the (rows[k], cols[k]) grid points, batched."""
-    m = stack.model
-    C = stack.C0[rows] + stack.C1[rows] / speeds[cols][:, None, None]
-    A = system_matrix(m, None, M=stack.M[rows], C=C, K=stack.K[rows])
-    return np.linalg.eigvals(A).real.max(axis=-1)
+class _SpeedColumns:
+    """Grid rows = parameter values (one model stack), columns = speeds."""
+
+    def __init__(self, stack, speeds):
+        self.stack, self.speeds = stack, speeds
+
+    def matrices(self, rows, cols):
+        st = self.stack
+        return st.M[rows], st.C0[rows] + st.C1[rows] / self.speeds[cols][..., None, None], st.K[rows]
 
 
-def _abscissa_grid(stack, speeds, progress, chunk_points=20000):
-    nv, ns = len(stack.values), len(speeds)
+class _ParamColumns:
+    """Grid rows = values of param, columns = values of param2, at one speed."""
+
+    def __init__(self, stacks, speed):
+        self.M = np.stack([s.M for s in stacks], axis=1)            # (n1, n2, n, n)
+        self.C = np.stack([s.C0 + s.C1 / speed for s in stacks], axis=1)
+        self.K = np.stack([s.K for s in stacks], axis=1)
+
+    def matrices(self, rows, cols):
+        return self.M[rows, cols], self.C[rows, cols], self.K[rows, cols]
+
+
+def _abscissa(model, grid, rows, cols):
+    """max Re λ at the (rows[k], cols[k]) grid points (arrays of any common shape), batched."""
+    M, C, K = grid.matrices(rows, cols)
+    return np.linalg.eigvals(system_matrix(model, None, M=M, C=C, K=K)).real.max(axis=-1)
+
+
+def _abscissa_grid(model, grid, shape, progress, chunk_points=20000):
+    nv, ns = shape
     out = np.empty((nv, ns))
     rows_per = max(1, chunk_points // ns)
-    m = stack.model
+    cols = np.arange(ns)
     with progress as bar:
         for i0 in range(0, nv, rows_per):
-            sl = slice(i0, min(nv, i0 + rows_per))
-            C = stack.C0[sl, None] + stack.C1[sl, None] / speeds[None, :, None, None]
-            A = system_matrix(m, None, M=stack.M[sl, None], C=C, K=stack.K[sl, None])
-            out[sl] = np.linalg.eigvals(A).real.max(axis=-1)
-            bar.update(sl.stop - sl.start)
+            r = np.arange(i0, min(nv, i0 + rows_per))
+            out[r] = _abscissa(model, grid, r[:, None], cols[None, :])
+            bar.update(len(r))
     return out
 
 
 def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: int = 8,
-                  progress=None) -> StabilityMap:
-    """Stable/unstable regions over ``param`` × speed.
+                  progress=None, param2=None, values2=None) -> StabilityMap:
+    """Stable/unstable regions over ``param`` × speed, or over ``param`` × ``param2`` at one
+    speed (``speeds`` a single value, ``param2``/``values2`` given).
 
     Parameters
     ----------
@@ -88,18 +113,34 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
         cell; regions wholly inside one coarse cell (narrower than ``coarse``
         grid steps in both directions) can be missed.
     progress : bool or None — progress bar on stderr; None = only on a terminal
+    param2, values2 : a second parameter (same forms as ``param``) and its values; the
+        map is then at the one speed in ``speeds``.  Models are assembled along ``param``
+        once per value of ``param2`` (exactly batched where affine).
     """
-    speeds = np.asarray(speeds, dtype=float)
-    if speeds.ndim != 1 or speeds.size < 2 or not np.all(speeds > 0):
-        raise ModelError("speeds: expected a 1-D array of at least 2 speeds > 0 (m/s)")
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if mode not in ("full", "adaptive"):
         raise ModelError(f"mode={mode!r}: expected 'full' or 'adaptive'")
-    stack = stack_models(family, param, values)
-    nv, ns = len(stack.values), len(speeds)
     name = getattr(param, "__name__", param)
+    if param2 is None:
+        if speeds.ndim != 1 or speeds.size < 2 or not np.all(speeds > 0):
+            raise ModelError("speeds: expected a 1-D array of at least 2 speeds > 0 (m/s)")
+        stack = stack_models(family, param, values)
+        grid, model, vals, cols_n = _SpeedColumns(stack, speeds), stack.model, stack.values, len(speeds)
+        name2, vals2 = None, None
+    else:
+        if speeds.size != 1 or not speeds[0] > 0:
+            raise ModelError("a two-parameter map is at one speed: give speeds as a single value > 0 (m/s)")
+        from .sweep import family_at
+        vals2 = np.asarray(values2, dtype=float)
+        if vals2.ndim != 1 or vals2.size < 2:
+            raise ModelError("values2: expected a 1-D array of at least 2 values")
+        stacks = [stack_models(family_at(family, param2, v), param, values) for v in vals2]
+        grid, model, vals, cols_n = _ParamColumns(stacks, speeds[0]), stacks[0].model, stacks[0].values, len(vals2)
+        name2 = getattr(param2, "__name__", param2)
+    nv, ns = len(vals), cols_n
     if mode == "full":
-        a = _abscissa_grid(stack, speeds, Progress(nv, f"stability map {name}", progress))
-        return StabilityMap(name, stack.values, speeds, a, a <= UNSTABLE_TOL, "full", nv * ns)
+        a = _abscissa_grid(model, grid, (nv, ns), Progress(nv, f"stability map {name}", progress))
+        return StabilityMap(name, vals, speeds, a, a <= UNSTABLE_TOL, "full", nv * ns, name2, vals2)
 
     a = np.full((nv, ns), np.nan)
     stable = np.zeros((nv, ns), dtype=bool)
@@ -118,7 +159,7 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
         todo = np.isnan(a[R, C])
         if todo.any():
             pts = np.unique(np.stack([R[todo], C[todo]], axis=1), axis=0)
-            a[pts[:, 0], pts[:, 1]] = _abscissa(stack, pts[:, 0], pts[:, 1], speeds)
+            a[pts[:, 0], pts[:, 1]] = _abscissa(model, grid, pts[:, 0], pts[:, 1])
             count += len(pts)
 
     def evaluate_cells(mask):
@@ -158,6 +199,6 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
             evaluate_cells(candidate)
     known = ~np.isnan(a)
     stable[known] = a[known] <= UNSTABLE_TOL
-    return StabilityMap(name, stack.values, speeds, a, stable, "adaptive", count)
+    return StabilityMap(name, vals, speeds, a, stable, "adaptive", count, name2, vals2)
 
 

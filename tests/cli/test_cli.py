@@ -59,8 +59,11 @@ def test_sweep_and_margins(capsys):
     assert code == 0
     b = json.loads(out)[0]["boundary"]
     cs = workbench.critical_speeds(dict(params=plants.thesis_baseline(), eps=(1, 0, 0)), (60, 100))
-    lo, hi = b[1]["changes"][0]["between_m_s"]
+    lo, hi = b[1]["changes"][0]["between"]
     assert lo <= cs.crossings[0].speed_m_s <= hi
+    code, out, _ = run(capsys, "sweep", "--json", "--design", "0", "--param", "K_b", "--values",
+                       "1e6:8e6:8", "--param2", "f", "--values2", "6e6:2e7:8", "--speed", "80")
+    assert code == 0 and json.loads(out)[0]["param2"] == "f"
     code, out, _ = run(capsys, "margins", "--json", "--design", "1")
     m = json.loads(out)[0]["margins"][0]
     api = workbench.loop_margins(dict(params=plants.thesis_baseline(), eps=(1, 0, 0)), 100 * MPH, "T_bc")

@@ -112,3 +112,20 @@ def test_root_locus_against_speed_and_labels(baseline):
     crossing = [b for b in range(6) if rl.poles[0, b].real < 0 < rl.poles[-1, b].real]
     assert len(crossing) == 2                         # the conjugate pair
     assert set(rl.labels) <= {"primary hunting", "secondary hunting", "yaw mode (fishtail)"}
+
+
+def test_two_parameter_map_at_one_speed(baseline):
+    """K_b × f at 80 m/s (a Fig. 4-2-like plane): every point equals a direct build, and
+    the adaptive mode finds the same map."""
+    fam = dict(params=baseline)
+    kb = baseline.K_b * np.linspace(0.3, 2.0, 18)
+    f = baseline.f * np.linspace(0.5, 1.5, 21)
+    full = workbench.stability_map(fam, "K_b", kb, [80.0], param2="f", values2=f)
+    ad = workbench.stability_map(fam, "K_b", kb, [80.0], param2="f", values2=f, mode="adaptive", coarse=4)
+    assert full.abscissa.shape == (18, 21) and np.array_equal(full.stable, ad.stable)
+    assert 0 < full.stable.mean() < 1                         # the plane has a boundary
+    for i, j in [(0, 0), (5, 17), (17, 3), (9, 10)]:
+        direct = plants.build(baseline.replace(K_b=kb[i], f=f[j]), speed=80.0).poles().real.max()
+        assert full.abscissa[i, j] == pytest.approx(direct, rel=1e-9, abs=1e-12)
+    with pytest.raises(plants.ModelError, match="one speed"):
+        workbench.stability_map(fam, "K_b", kb, [60.0, 80.0], param2="f", values2=f)
