@@ -147,9 +147,9 @@ def cmd_sweep(args):
                      "stable_fraction": float(smap.stable.mean())})
         lines.append(f"{d.name}: {args.param} × {args.param2 or 'V'}, {smap.evaluated} points solved, "
                      f"{100 * smap.stable.mean():.1f} % stable")
-        for b in bounds:
+        for i, b in enumerate(bounds):
             ch = ", ".join(f"{c['direction']} in {c['between'][0]:.4g}–{c['between'][1]:.4g} {unit}"
-                           for c in b["changes"]) or ("stable throughout" if smap.stable[values.tolist().index(b["value"])].all()
+                           for c in b["changes"]) or ("stable throughout" if smap.stable[i].all()
                                                       else "unstable throughout")
             lines.append(f"  {args.param} = {b['value']:.4g}: {ch}")
     _emit(args, data, "\n".join(lines))
