@@ -48,7 +48,7 @@ class TrackingError:
                 "rel_accuracy": self.rel_accuracy.tolist(), "roughness_m": self.roughness_m}
 
 
-def rms_tracking_error(family, speeds, *, output: str = "te", roughness: float = DEFAULT_ROUGHNESS,
+def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: float = DEFAULT_ROUGHNESS,
                        rtol: float = 1e-4, max_doublings: int = 6) -> TrackingError:
     """RMS of truck-centre tracking error (Eq. 4.4.3) against Φ = AV/ω², over 0…∞.
 
@@ -62,10 +62,13 @@ def rms_tracking_error(family, speeds, *, output: str = "te", roughness: float =
       pure-delay term −(w_f + w_r)/2, integrated in closed form (sine integral);
       ω_hi is raised until the truck's own share there is below rtol/10.
 
-    Raises :class:`ModelError` if ``rtol`` is not reached (e.g. an unstable speed,
-    where the RMS is unbounded).
+    ``output`` defaults to ``te`` (LMO) or ``te1`` (RPB, front truck; pass ``te2`` for
+    the rear).  Raises :class:`ModelError` if ``rtol`` is not reached, and at an
+    unstable speed, where the RMS is unbounded.
     """
     model = as_model(family)
+    if output is None:
+        output = "te" if "te" in model.outputs else "te1"
     o = output_rows(model, output)
     if o.unit != "m" or not np.any(o.w_row):
         raise ModelError(f"output {o.name!r} is not a tracking error (expected te, te1, te2)")
