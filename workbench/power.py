@@ -7,9 +7,9 @@ import numpy as np
 
 from plants.frequency import output_response, solve
 from plants.model import Output
-from plants.realization import system_matrix
 
 from .family import as_model
+from .response import pole_patch
 from .ride import DEFAULT_ROUGHNESS, rail_psd
 
 HP = 745.69987158227022  # W per mechanical horsepower (550 ft·lbf/s)
@@ -49,11 +49,8 @@ def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 8000,
     w_lo, w_hi = 2 * np.pi * band_hz[0], 2 * np.pi * band_hz[1]
     # log grid plus points packed around every lightly damped pole of every speed, so a
     # sharp resonance (near a critical speed) is integrated correctly
-    lam = np.linalg.eigvals(system_matrix(model, V)).ravel()
-    lam = lam[(lam.imag > 0) & (np.abs(lam.real) < 0.2 * lam.imag)]
-    extra = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(np.linspace(-1.5, 1.5, 2001))).ravel()
     w = np.unique(np.concatenate([np.logspace(np.log10(w_lo), np.log10(w_hi), n_freq),
-                                  extra[(extra > w_lo) & (extra < w_hi)]]))
+                                  pole_patch(model, V, w_lo, w_hi, n=2001, max_damping=0.2)]))
     Q, d = solve(model, V, w)
     per = {}
     for k, name in enumerate(model.actuators):

@@ -1,6 +1,7 @@
 """Exact-delay responses of one output, batched over speeds and frequencies."""
 from __future__ import annotations
 
+import numpy as np
 
 from plants import ModelError
 from plants.frequency import output_response, solve
@@ -26,3 +27,21 @@ def rail_response(model, output, speeds, omega, *, delays: bool = True, input_na
     o = output_rows(model, output)
     Q, d = solve(model, speeds, omega, (input_name,), delays=delays)
     return output_response(o, Q, d, omega, (input_name,))[..., 0]
+
+
+def pole_patch(model, speeds, w_lo, w_hi, *, n, theta=1.5, max_damping=None, closed=False):
+    """Frequencies (rad/s) packed around the oscillatory poles at ``speeds``:
+    ω = Im λ + |Re λ|·tan θ for n values of θ in [−theta, theta], which resolves a
+    resonance of any sharpness with a fixed number of points.  Poles are kept if
+    |Re λ| < max_damping·Im λ, or (``max_damping=None``) if Im λ lies in the band;
+    points are kept inside (w_lo, w_hi), or [w_lo, w_hi] when ``closed``."""
+    from plants.realization import system_matrix
+    lam = np.linalg.eigvals(system_matrix(model, np.atleast_1d(speeds))).ravel()
+    lam = lam[lam.imag > 0]
+    if max_damping is None:
+        lam = lam[(lam.imag > w_lo) & (lam.imag < w_hi)]
+    else:
+        lam = lam[np.abs(lam.real) < max_damping * lam.imag]
+    pts = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(np.linspace(-theta, theta, n))).ravel()
+    keep = (pts >= w_lo) & (pts <= w_hi) if closed else (pts > w_lo) & (pts < w_hi)
+    return pts[keep]

@@ -13,7 +13,7 @@ from plants.presets import ROUGHNESS_A
 from plants.units import G_ACCEL, to_si
 
 from .family import as_model
-from .response import output_rows, rail_response
+from .response import output_rows, pole_patch, rail_response
 from .weighting import (SPERLING_BAND_HZ, iso_comfort_wording, iso_wd, sperling_lateral,
                         sperling_wording)
 
@@ -68,12 +68,9 @@ class AccelerationPSD:
         f = self.frequency_hz[(self.frequency_hz >= lo) & (self.frequency_hz <= hi)]
         if self.model is None:
             return f, self.psd[i][(self.frequency_hz >= lo) & (self.frequency_hz <= hi)]
-        from plants.realization import system_matrix
-        lam = np.linalg.eigvals(system_matrix(self.model, self.speeds[i]))
-        lam = lam[(lam.imag > 0) & (np.abs(lam.real) < 0.2 * lam.imag)]
-        th = np.linspace(-1.5, 1.5, 2001)
-        extra = ((lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(th)) / (2 * np.pi)).ravel()
-        f = np.unique(np.concatenate([f, extra[(extra >= lo) & (extra <= hi)], [lo, hi]]))
+        extra = pole_patch(self.model, self.speeds[i], 2 * np.pi * lo, 2 * np.pi * hi, n=2001,
+                           max_damping=0.2, closed=True) / (2 * np.pi)
+        f = np.unique(np.concatenate([f, extra, [lo, hi]]))
         G = rail_response(self.model, self.output, [self.speeds[i]], 2 * np.pi * f,
                           delays=(self.approximation == "exact"))[0]
         w = 2 * np.pi * f

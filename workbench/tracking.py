@@ -9,7 +9,7 @@ from scipy.special import sici
 from plants import ModelError
 
 from .family import as_model
-from .response import output_rows, rail_response
+from .response import output_rows, pole_patch, rail_response
 from .ride import DEFAULT_ROUGHNESS
 
 
@@ -87,15 +87,10 @@ def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: 
             if yb < rtol / 10:
                 break
             w_hi *= 4
-        # points packed around each lightly damped pole: ω = Im λ + |Re λ| tan θ resolves
-        # a resonance of any sharpness with a fixed number of points
-        lam = np.linalg.eigvals(system_matrix(model, v))
-        lam = lam[(lam.imag > 0) & (lam.imag > w_lo) & (lam.imag < w_hi)]
         n, prev = 2000, None
         for _ in range(max_doublings):
-            th = np.linspace(-1.55, 1.55, n // 10)
-            extra = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(th)[None, :]).ravel()
-            extra = extra[(extra > w_lo) & (extra < w_hi)]
+            # log grid plus points packed around each pole in the band
+            extra = pole_patch(model, v, w_lo, w_hi, n=n // 10, theta=1.55)
             w = np.unique(np.concatenate([np.logspace(np.log10(w_lo), np.log10(w_hi), n), extra]))
             G = rail_response(model, o, [v], w)[0]
             integrand = np.abs(G) ** 2 / w**2

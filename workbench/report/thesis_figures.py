@@ -42,9 +42,8 @@ def _peak(fam, v, loc="a_c", band=(0.3, 5.0)):
 
 def _least_damped_vs_speed(fam, V):
     m = as_model(fam)
-    z = np.array([modes(m, v)[0].damping_ratio for v in V])
-    w = np.array([modes(m, v)[0].natural_frequency for v in V])
-    return z, w
+    least = [modes(m, v)[0] for v in V]
+    return np.array([x.damping_ratio for x in least]), np.array([x.natural_frequency for x in least])
 
 
 def fig_3_13():
