@@ -70,16 +70,19 @@ def pade_delay(tau: float, order: int):
     return cascade(sections)
 
 
-def cascade(sections):
-    """Series connection u → S1 → S2 → … → y of SISO state-space sections."""
+def cascade(sections, *, taps: bool = False):
+    """Series connection u → S1 → S2 → … → y of SISO state-space sections.
+
+    Returns (A, B, C, D); with ``taps=True`` also the list of (C, D) of the signal
+    before the first section and after each section (the chain's intermediate outputs).
+    """
     n = sum(s[0].shape[0] for s in sections)
     A = np.zeros((n, n))
     B = np.zeros((n, 1))
-    C = np.zeros((1, n))
-    D = np.ones((1, 1))
     # running output of the chain so far: y = Cy x + Dy u
     Cy = np.zeros((1, n))
     Dy = np.ones((1, 1))
+    tapped = [(Cy.copy(), Dy.copy())]
     i = 0
     for a, b, c, d in sections:
         k = a.shape[0]
@@ -90,7 +93,6 @@ def cascade(sections):
         Cy = d @ Cy
         Cy[:, sl] += c
         Dy = d @ Dy
+        tapped.append((Cy.copy(), Dy.copy()))
         i += k
-    C[:] = Cy
-    D[:] = Dy
-    return A, B, C, D
+    return (A, B, Cy, Dy, tapped) if taps else (A, B, Cy, Dy)

@@ -22,7 +22,7 @@ import math
 import control as ct
 import numpy as np
 
-from .delays import auto_order, pade_delay
+from .delays import auto_order, cascade, pade_delay
 from .errors import ModelError, SignalError
 from .realization import first_order
 
@@ -45,23 +45,7 @@ def rail_chain(offsets, speed, pade_order, omega_max):
         orders.append(order)
         names += [f"pade{gap_i + 1}_{k + 1}" for k in range(blocks[-1][0].shape[0])]
     nr = len(names)
-    A = np.zeros((nr, nr))
-    B = np.zeros((nr, 1))
-    # running tap: y = Ct x + Dt u
-    Ct, Dt = np.zeros((1, nr)), np.ones((1, 1))
-    taps = [(Ct.copy(), Dt.copy())]
-    i = 0
-    for a_, b_, c_, d_ in blocks:
-        k = a_.shape[0]
-        sl = slice(i, i + k)
-        A[sl, sl] = a_
-        A[sl, :] += b_ @ Ct
-        B[sl] = b_ @ Dt
-        Ct = d_ @ Ct
-        Ct[:, sl] += c_
-        Dt = d_ @ Dt
-        taps.append((Ct.copy(), Dt.copy()))
-        i += k
+    A, B, _, _, taps = cascade(blocks, taps=True)
     C = np.zeros((len(offsets), nr))
     D = np.zeros((len(offsets), 1))
     for j, x in enumerate(offsets):
