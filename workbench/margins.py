@@ -14,6 +14,17 @@ from plants.units import speed_to_si
 from .family import as_model
 
 
+def loop_statespace(model, speed, b, rows, *, input, output, name, sign=1.0):
+    """SISO ``control.StateSpace`` of ``model`` (its own M, C, K) from a generalised force
+    along ``b`` to y = sign·(r_q q + r_v q̇ + r_a q̈), ``rows = (r_q, r_v, r_a)``."""
+    fo = first_order(dataclasses.replace(model, G=np.asarray(b, float)[:, None], actuators=(input,)), speed)
+    r_q, r_v, r_a = rows
+    C = sign * (r_q @ fo.Cq + r_v @ fo.Cv + r_a @ fo.Ca)
+    D = sign * (r_a @ fo.Da_u)
+    return ct.ss(fo.A, fo.Bu, C[None, :], D.reshape(1, 1), inputs=[input], outputs=[output],
+                 states=list(fo.state_names), name=name)
+
+
 def broken_loop(family, speed, actuator: str = "T_bc"):
     """The loop transfer L(s) with the feedback broken at ``actuator``.
 
@@ -35,12 +46,9 @@ def broken_loop(family, speed, actuator: str = "T_bc"):
     open_model = dataclasses.replace(
         model, M=model.M + np.outer(g, U[2]), C0=model.C0 + np.outer(g, U[1]),
         K=model.K + np.outer(g, U[0]), G=g[:, None], actuators=(actuator,))
-    fo = first_order(open_model, speed)
-    C = U[0] @ fo.Cq + U[1] @ fo.Cv + U[2] @ fo.Ca
-    D = U[2] @ fo.Da_u
     # u = U q is the controller's output; the return ratio is its negative
-    L = ct.ss(fo.A, fo.Bu, -C[None, :], -D.reshape(1, 1), inputs=[actuator],
-              outputs=[f"-{actuator}_return"], states=list(fo.state_names), name=f"L_{actuator}")
+    L = loop_statespace(open_model, speed, g, U, input=actuator, output=f"-{actuator}_return",
+                        name=f"L_{actuator}", sign=-1.0)
     return L, open_model
 
 

@@ -4,15 +4,15 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-import control as ct
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from plants import ModelError
-from plants.realization import first_order, system_matrix
+from plants.realization import system_matrix
 from plants.units import speed_to_si
 
 from .family import as_model
+from .margins import loop_statespace
 from .modes import energy_split, label_from_split
 from .sweep import stack_models
 
@@ -122,11 +122,7 @@ def siso_loop(family, param, value0, *, speed):
     b = U[:, 0] * sv[0]
     n = dK.shape[0]
     r_k, r_c, r_a = Vt[0, :n], Vt[0, n:2 * n], Vt[0, 2 * n:]
-    m0 = dataclasses.replace(stack.model, M=stack.M[0], C0=stack.C0[0], C1=stack.C1[0],
-                             K=stack.K[0], G=b[:, None], actuators=("u",))
-    fo = first_order(m0, speed)
-    C = r_k @ fo.Cq + r_c @ fo.Cv + r_a @ fo.Ca
-    D = r_a @ fo.Da_u
-    L = ct.ss(fo.A, fo.Bu, C[None, :], D.reshape(1, 1), inputs=["u"], outputs=["y"],
-              states=list(fo.state_names), name=f"loop_{getattr(param, '__name__', param)}")
+    m0 = dataclasses.replace(stack.model, M=stack.M[0], C0=stack.C0[0], C1=stack.C1[0], K=stack.K[0])
+    L = loop_statespace(m0, speed, b, (r_k, r_c, r_a), input="u", output="y",
+                        name=f"loop_{getattr(param, '__name__', param)}")
     return L, b
