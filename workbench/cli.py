@@ -163,20 +163,22 @@ def cmd_margins(args):
     for d in _designs(study, args.design):
         model = as_model(d.family)
         act = args.actuator or ("T_bc" if "T_bc" in model.actuators else "T_bc1")
-        if not any(np.any(u[model.actuators.index(act)]) for u in model.U):
-            lines.append(f"{d.name}: no feedback at {act} (passive)")
-            data.append({"design": d.name, "actuator": act, "margins": None})
+        if act not in model.actuators:
+            raise ValueError(f"--actuator {act!r}: design {d.name!r} has actuators {list(model.actuators)}"
+                             " (choose designs with --design)")
+        fed = [a for a in model.actuators if any(np.any(u[model.actuators.index(a)]) for u in model.U)]
+        if act not in fed:
+            why = ("passive (no controller)" if not fed
+                   else f"no feedback at {act} (this design's feedback acts at {', '.join(fed)})")
+            lines.append(f"{d.name}: {why}")
+            data.append({"design": d.name, "actuator": act, "margins": None, "verdict": why})
             continue
-        ms = [loop_margins(model, v, act).to_dict() for v in study.speeds]
-        data.append({"design": d.name, "actuator": act, "margins": ms})
+        ms = [loop_margins(model, v, act) for v in study.speeds]
+        data.append({"design": d.name, "actuator": act, "margins": [m.to_dict() for m in ms]})
         lines.append(f"{d.name}, loop broken at {act}:")
-        g = lambda x, u="": "none" if x is None else f"{x:.4g}{u}"
-        for m in ms:
-            lines.append(f"  {m['speed_m_s'] / MPH:.0f} mph: GM upper {g(m['gain_margin_upper'])}"
-                         f" lower {g(m['gain_margin_lower'])}; PM {g(m['phase_margin_deg'], ' deg')} at "
-                         f"{g(m['phase_margin_freq'], ' rad/s')}; delay {g(m['delay_margin_s'], ' s')}; "
-                         f"disk α {m['disk_alpha']:.3f}; P/N/Z {m['open_loop_rhp']}/{m['encirclements']}/"
-                         f"{m['closed_loop_rhp']} (consistent: {m['nyquist_consistent']})")
+        for v, m in zip(study.speeds, ms):
+            lines.append(f"  {v / MPH:.0f} mph: {m.text().split(': ', 1)[1]}"
+                         + ("" if m.nyquist_consistent else " (Nyquist count disagrees with the poles)"))
     _emit(args, data, "\n".join(lines))
 
 

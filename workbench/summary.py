@@ -52,7 +52,9 @@ class DesignSummary:
             out.append(f"    RMS tracking error {r['rms_te_m'] / 0.0254:.4f} in;"
                        f" control power {r['control_power_w']:.1f} W ({r['control_power_hp']:.3f} hp)")
             m = r.get("margins")
-            if m:
+            if m and not m["closed_loop_stable"]:
+                out.append(f"    margins at {m['actuator']}: {m['verdict']}")
+            elif m:
                 gm = lambda x: "none" if x is None else f"{x:.3g}"
                 out.append(f"    margins at {m['actuator']}: GM upper {gm(m['gain_margin_upper'])}, "
                            f"lower {gm(m['gain_margin_lower'])}, PM {gm(m['phase_margin_deg'])} deg, "

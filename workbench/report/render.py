@@ -234,16 +234,31 @@ def _tracking_md(res, figs):
 
 def _margins_md(res, figs):
     md = ["### Loop margins at the actuator", ""]
-    rows = [[fmt(m["speed_m_s"] / MPH, 3), fmt(m["gain_margin_upper"]), fmt(m["gain_margin_lower"]),
-             fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
-             fmt(m["disk_alpha"]), f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}",
-             fmt(m["nyquist_consistent"])] for m in res["margins"]]
-    md.append(_table(["V [mph]", "GM upper", "GM lower", "PM [deg]", "ω_gc [rad/s]",
-                      "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
+    rows = []
+    for m in res["margins"]:
+        pnz = f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}"
+        if not m["closed_loop_stable"]:
+            rows.append([fmt(m["speed_m_s"] / MPH, 3), m["verdict"], "—", "—", "—", "—", "0", pnz,
+                         fmt(m["nyquist_consistent"])])
+            continue
+        rows.append([fmt(m["speed_m_s"] / MPH, 3), _gm(m, "upper"), _gm(m, "lower"),
+                     fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
+                     fmt(m["disk_alpha"]), pnz, fmt(m["nyquist_consistent"])])
+    md.append(_table(["V [mph]", "GM upper (factor, at)", "GM lower (factor, at)", "PM [deg]",
+                      "ω_gc [rad/s]", "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
     md.append("")
     if "loop" in figs:
         md += [f"![Bode and Nyquist of the loop at each speed]({figs['loop']})", ""]
     return md
+
+
+def _gm(m, side):
+    """Gain margin factor with where its real-axis crossing is (DC, ω→∞ or rad/s)."""
+    g, w = m[f"gain_margin_{side}"], m[f"gain_margin_{side}_freq"]
+    if g is None:
+        return "none"
+    at = "DC" if w == 0 else "ω→∞" if w == "inf" else f"{fmt(w)} rad/s"
+    return f"{fmt(g)} ({fmt(20 * math.log10(g), 3)} dB, {at})"
 
 
 COMPARE = [("ASD peak [g²/Hz]", "asd_peak_g2_per_hz", min), ("RMS [g]", "rms_g", min),
