@@ -206,7 +206,7 @@ def carbody_point_output(model_or_params, rho: float, *, carbody: str = "rpb",
     z = np.zeros(n)
     return Output(name or f"a_c@{rho:g}", "m/s**2",
                   f"carbody lateral acceleration at {rho:g}·L from the centre",
-                  z, z, a, np.zeros(n_rail))
+                  z, z, a, np.zeros(n_rail), curving_bias=(0.0, 1.0))
 
 
 def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
@@ -214,24 +214,28 @@ def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
     z, zw = np.zeros(n), np.zeros(nw)
     out = {}
 
-    def add(name, unit, desc, q=z, v=z, a=z, w=zw):
-        out[name] = Output(name, unit, desc, q, v, a, w)
+    def add(name, unit, desc, q=z, v=z, a=z, w=zw, bias=(0.0, 0.0)):
+        out[name] = Output(name, unit, desc, q, v, a, w, bias)
 
     add("y_c", "m", "carbody lateral displacement at the centre", q=e("y_c"))
-    add("a_c", "m/s**2", "carbody lateral acceleration at the centre", a=e("y_c"))
+    add("a_c", "m/s**2", "carbody lateral acceleration at the centre (accelerometer)", a=e("y_c"),
+        bias=(0.0, 1.0))
     if carbody == "rpb":
         add("phi_c", "rad", "carbody yaw angle", q=e("phi_c"))
+        add("omega_c", "rad/s", "carbody yaw rate (gyro)", v=e("phi_c"), bias=(1.0, 0.0))
         for s, rho in (("1", 1.0), ("2", -1.0)):
             o = carbody_point_output(p, rho, carbody="rpb", dofs=list(dofs), n_rail=nw,
                                      name=f"a_c{s}")
             out[o.name] = Output(o.name, o.unit,
                                  f"carbody lateral acceleration at the {'front' if s == '1' else 'rear'} "
-                                 "truck attachment point", o.q_row, o.v_row, o.a_row, o.w_row)
+                                 "truck attachment point (accelerometer)", o.q_row, o.v_row, o.a_row,
+                                 o.w_row, o.curving_bias)
     for j, s in enumerate(sfx):
         sen = sensors[s]
         where = "" if not s else (" (front truck)" if s == "1" else " (rear truck)")
         add(f"y_b{s}", "m", "truck lateral displacement" + where, q=sen["y_b"])
         add(f"phi_b{s}", "rad", "truck yaw angle" + where, q=sen["phi_b"])
+        add(f"omega_b{s}", "rad/s", "truck yaw rate (gyro)" + where, v=sen["phi_b"], bias=(1.0, 0.0))
         w = zw.copy()
         w[[2 * j, 2 * j + 1]] = -0.5
         add(f"te{s}", "m", "tracking error: truck centre minus mean rail under its axles (Eq. 4.4.3)"
@@ -242,4 +246,5 @@ def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
         add(f"da_rel{s}", "m/s**2", "relative lateral acceleration" + where, a=r)
         add(f"dphi_rel{s}", "rad", "truck minus carbody yaw" + where, q=sen["phi_b"] - sen["phi_c"])
         add(f"domega_rel{s}", "rad/s", "relative yaw rate" + where, v=sen["phi_b"] - sen["phi_c"])
+        add(f"dalpha_rel{s}", "rad/s**2", "relative yaw acceleration" + where, a=sen["phi_b"] - sen["phi_c"])
     return out

@@ -13,10 +13,63 @@ from .model import Output
 RAIL_INPUT = "y_rf"
 
 
-def solve(model, speeds, omega, inputs=(RAIL_INPUT,), *, delays: bool = True):
+def controller_dofs(model) -> np.ndarray:
+    """Indices of the degrees of freedom that are states of closed controllers."""
+    names = [x for c in (model.closure or {}).get("controllers", []) for x in c["states"]]
+    return np.array([model.dofs.index(x) for x in names], dtype=int)
+
+
+def _solve_with_controller(model, ctrl, speeds, omega, inputs, delays):
+    """Eliminate the controller states first: their rows are (sI − A_k) x̃ = Z_kv(s) q
+    with no rail or actuator input, so with A_k = W Λ W⁻¹ (one eigendecomposition) the
+    controller is a frequency-dependent stiffness −Z_vk (sI − A_k)⁻¹ Z_kv(s) on the
+    vehicle's own (small) system, which is then solved as usual."""
+    import dataclasses
+    n = model.n_dof
+    veh = np.setdiff1d(np.arange(n), ctrl)
+    for X in (model.M, model.C1):
+        if np.any(X[np.ix_(veh, ctrl)]) or np.any(X[np.ix_(ctrl, veh)]) or np.any(X[np.ix_(ctrl, ctrl)]):
+            raise ModelError("internal: controller states carry mass or speed-dependent damping")
+    if np.any(model.C0[np.ix_(veh, ctrl)]) or not np.array_equal(model.C0[np.ix_(ctrl, ctrl)], np.eye(len(ctrl))):
+        raise ModelError("internal: controller rows are not first order")
+    Ak = -model.K[np.ix_(ctrl, ctrl)]
+    Kvk = model.K[np.ix_(veh, ctrl)]
+    Kkv, Ckv = model.K[np.ix_(ctrl, veh)], model.C0[np.ix_(ctrl, veh)]
+    s = 1j * np.atleast_1d(np.asarray(omega, dtype=float))
+    lam, W = np.linalg.eig(Ak)
+    if np.linalg.cond(W) < 1e9:
+        Wi = np.linalg.inv(W)
+        Lm, R0, R1 = Kvk @ W, Wi @ Kkv, Wi @ Ckv
+        inv = 1.0 / (s[:, None] - lam[None, :])                                   # (nω, nk)
+        Xk = inv[:, :, None] * (R0[None] + s[:, None, None] * R1[None])          # (sI − Λ)⁻¹ W⁻¹ Z_kv
+        dZ = -(Lm @ Xk)
+        back = W @ Xk                                                             # x̃ = −(back) q
+    else:
+        Zkk = s[:, None, None] * np.eye(len(ctrl)) - Ak
+        back = np.linalg.solve(Zkk, Kkv[None] + s[:, None, None] * Ckv[None])
+        dZ = -Kvk @ back
+    sub = dataclasses.replace(
+        model, dofs=tuple(model.dofs[i] for i in veh), massless=model.massless[veh],
+        M=model.M[np.ix_(veh, veh)], C0=model.C0[np.ix_(veh, veh)], C1=model.C1[np.ix_(veh, veh)],
+        K=model.K[np.ix_(veh, veh)], F0=model.F0[veh], F1=model.F1[veh], G=model.G[veh],
+        closure=None, outputs={}, U=())
+    Qv, d = solve(sub, speeds, omega, inputs, delays=delays, extra_stiffness=dZ)
+    Q = np.empty(Qv.shape[:2] + (n,) + Qv.shape[3:], dtype=complex)
+    Q[:, :, veh] = Qv
+    # (sI − A_k) x̃ + Z_kv q = 0 in the model's sign convention (K_kk = −A_k, K_kv = −B S_q, …)
+    Q[:, :, ctrl] = -(back[None] @ Qv)
+    return Q, d
+
+
+def solve(model, speeds, omega, inputs=(RAIL_INPUT,), *, delays: bool = True, extra_stiffness=None):
     """Generalised coordinates per unit input: Q of shape (n_V, n_ω, n_dof, n_in),
     and the axle shape d = w/y_rf of shape (n_V, n_ω, n_w).  ``delays=False`` is
-    the envelope approximation of §3.8 (all axles see y_rf at once)."""
+    the envelope approximation of §3.8 (all axles see y_rf at once).
+    ``extra_stiffness`` (n_ω, n, n) is added to the speed-independent dynamic stiffness
+    (used to fold in the states of closed controllers, see :func:`_solve_with_controller`)."""
+    ctrl = controller_dofs(model)
+    if ctrl.size:
+        return _solve_with_controller(model, ctrl, speeds, omega, inputs, delays)
     V = np.atleast_1d(np.asarray(speeds, dtype=float))
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     if np.any(~(V > 0)):
@@ -37,6 +90,8 @@ def solve(model, speeds, omega, inputs=(RAIL_INPUT,), *, delays: bool = True):
     sv = s[None, :] / V[:, None]                                                      # (nV, nω)
     # speed-independent part once per frequency: Zw = K + s C0 + s² M
     Zw = model.K + s[:, None, None] * (model.C0 + s[:, None, None] * model.M)      # (nω, n, n)
+    if extra_stiffness is not None:
+        Zw = Zw + extra_stiffness
     # B: the DOFs the speed or the rail touches (trucks); A: the rest (carbody, junction
     # nodes).  Z_AA, Z_AB, Z_BA do not depend on V, so A is eliminated once per frequency
     # (Schur complement) and only the smaller B system is solved per (V, ω).
@@ -50,14 +105,22 @@ def solve(model, speeds, omega, inputs=(RAIL_INPUT,), *, delays: bool = True):
     Q = np.empty((len(V), len(w), n, len(names)), dtype=complex)
     good = np.ones(len(w), dtype=bool)
     if len(A):
+        # near-singular carbody (or controller) block: solve those frequencies directly;
+        # 1-norm condition number from the inverse, which the elimination then reuses
         ZAA = Zw[:, A][:, :, A]
-        good = np.linalg.cond(ZAA) < 1e8          # near-singular carbody block: solve directly
+        with np.errstate(all="ignore"):
+            try:
+                ZAAi = np.linalg.inv(ZAA)
+            except np.linalg.LinAlgError:
+                ZAAi = np.stack([np.linalg.pinv(z) for z in ZAA])
+            cond = np.abs(ZAA).sum(axis=-2).max(axis=-1) * np.abs(ZAAi).sum(axis=-2).max(axis=-1)
+        good = np.isfinite(cond) & (cond < 1e8)
     if len(A) and good.any():
         g = np.flatnonzero(good)
-        ZAA, ZAB = Zw[g][:, A][:, :, A], Zw[g][:, A][:, :, B]
+        ZAB = Zw[g][:, A][:, :, B]
         ZBA, ZBB = Zw[g][:, B][:, :, A], Zw[g][:, B][:, :, B]
-        P = np.linalg.solve(ZAA, ZAB)                                                # (ng, nA, nB)
-        yA = np.linalg.solve(ZAA, np.broadcast_to(G_in[A], (len(g),) + G_in[A].shape))
+        P = ZAAi[g] @ ZAB                                                             # (ng, nA, nB)
+        yA = ZAAi[g] @ G_in[A]
         S = np.empty((len(V), len(g), len(B), len(B)), dtype=complex)
         S[...] = ZBB - ZBA @ P
         _add_speed_terms(S, model.C1[np.ix_(B, B)], sv[:, g])

@@ -18,7 +18,14 @@ from .errors import ModelError
 
 @dataclass(frozen=True)
 class Output:
-    """A named output y = q_row·q + v_row·q̇ + a_row·q̈ + w_row·w (SI unit ``unit``)."""
+    """A named output y = q_row·q + v_row·q̇ + a_row·q̈ + w_row·w (SI unit ``unit``).
+
+    ``curving_bias = (c1, c2)``: what an *absolute* sensor reads in a steady curve of
+    radius R beyond its row, (c1·V + c2·V²)/R — a yaw-rate gyro reads the turning rate
+    V/R (c1 = 1), a carbody accelerometer the centripetal V²/R (c2 = 1).  Relative
+    sensors read no such bias (their geometric offsets on a curved track come from their
+    rows, see :func:`workbench.curving.curving_loads`).
+    """
 
     name: str
     unit: str
@@ -27,6 +34,7 @@ class Output:
     v_row: np.ndarray
     a_row: np.ndarray
     w_row: np.ndarray
+    curving_bias: tuple = (0.0, 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +72,8 @@ class SecondOrderModel:
     outputs: dict = field(repr=False)
     U: tuple = field(default=(), repr=False)
     """Controller sensing: actuator effort u = U[0] q + U[1] q̇ + U[2] q̈ (Eqs. 6.2.1–6.2.2)."""
+    closure: dict | None = field(default=None, repr=False)
+    """Controllers closed by :func:`plants.feedback.close` (what steady curving needs)."""
 
     @property
     def n_dof(self) -> int:

@@ -5,8 +5,9 @@ from collections.abc import Mapping
 
 import plants
 from plants import ModelError, SecondOrderModel
+from plants.feedback import close
 
-_KEYS = ("params", "carbody", "truck", "yaw_secondary", "gains")
+_KEYS = ("params", "carbody", "truck", "yaw_secondary", "gains", "controller")
 _SWEEP_KEYS = ("eps",)
 
 
@@ -16,7 +17,11 @@ def as_model(family) -> SecondOrderModel:
     ``family`` is a :class:`plants.SecondOrderModel`, a :class:`plants.Plant`
     (its speed is ignored) or a mapping with ``params`` and optionally
     ``carbody``, ``truck``, ``yaw_secondary`` and ``gains`` (as for
-    :func:`plants.build`), or ``eps`` = (ε1, ε2, ε3) for relative steering.  Unknown keys are errors.
+    :func:`plants.build`), or ``eps`` = (ε1, ε2, ε3) for relative steering, and optionally
+    ``controller``: a linear controller with named sensor inputs and actuator outputs (a
+    ``control.StateSpace``, a :class:`controllers.Design`, anything
+    :func:`controllers.as_controller` takes), closed around the model by
+    :func:`plants.feedback.close`.  Unknown keys are errors.
     """
     if isinstance(family, SecondOrderModel):
         return family
@@ -35,6 +40,13 @@ def as_model(family) -> SecondOrderModel:
                 raise ModelError("family: give either 'eps' (relative steering) or 'gains', not both")
             from controllers import relative_steering
             fam["gains"] = relative_steering(fam["params"], fam.pop("eps"))
-        return plants.assemble(**fam)
+        controller = fam.pop("controller", None)
+        model = plants.assemble(**fam)
+        if controller is None:
+            return model
+        from controllers import as_controller
+        K = as_controller(controller)
+        return close(model, K.A, K.B, K.C, K.D, K.input_labels, K.output_labels, name=K.name,
+                     state_names=[f"{K.name}_{x}" for x in K.state_labels])
     raise ModelError(f"family: expected a mapping of plants.build arguments, a Plant or a "
                      f"SecondOrderModel, got {type(family).__name__}")

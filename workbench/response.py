@@ -29,6 +29,10 @@ def rail_response(model, output, speeds, omega, *, delays: bool = True, input_na
     return output_response(o, Q, d, omega, (input_name,))[..., 0]
 
 
+#: total frequencies pole_patch adds per call (split among the poles it keeps)
+PATCH_BUDGET = 12000
+
+
 def pole_patch(model, speeds, w_lo, w_hi, *, n, theta=1.5, max_damping=None, closed=False):
     """Frequencies (rad/s) packed around the oscillatory poles at ``speeds``:
     ω = Im λ + |Re λ|·tan θ for n values of θ in [−theta, theta], which resolves a
@@ -42,6 +46,9 @@ def pole_patch(model, speeds, w_lo, w_hi, *, n, theta=1.5, max_damping=None, clo
         lam = lam[(lam.imag > w_lo) & (lam.imag < w_hi)]
     else:
         lam = lam[np.abs(lam.real) < max_damping * lam.imag]
+    # a fixed budget of points: a closed-loop model with a high-order controller has many
+    # lightly damped poles, and 64 tan-spaced points already resolve one resonance
+    n = int(min(n, max(64, PATCH_BUDGET // max(len(lam), 1))))
     pts = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(np.linspace(-theta, theta, n))).ravel()
     keep = (pts >= w_lo) & (pts <= w_hi) if closed else (pts > w_lo) & (pts < w_hi)
     return pts[keep]
