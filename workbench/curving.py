@@ -49,6 +49,7 @@ def curving_loads(model, speed, R: float = 1.0):
     F[idx["y_c"]] += (p.m_c if lmo else 2 * p.m_c) * V**2 / R
     rc = model.config["truck"] == "rc"
     sfx = [""] if lmo else ["1", "2"]
+    offsets = np.zeros(model.n_dof)
     for j, s in enumerate(sfx):
         F[idx[f"y_b{s}"]] += p.m_b * V**2 / R
         if rc:
@@ -66,7 +67,28 @@ def curving_loads(model, speed, R: float = 1.0):
             # controller position gains act on the same relative offsets: u0 = U0 q − U0·offset
             U0 = model.U[0]
             offset_q = _offset_coordinates(model, s, off_lat, off_yaw)
+            offsets += offset_q
             F += -(model.G @ (U0 @ offset_q))
+    F += _controller_curving_loads(model, V, R, offsets)
+    return F
+
+
+def _controller_curving_loads(model, V, R, offsets):
+    """Loads from controllers closed by :func:`plants.feedback.close`: their sensors read
+    the relative offsets of the curved track (−S_q·offset; the static D_k part of that is
+    already in U0 above, so only the controller's own states get it here) and absolute
+    sensors read the curve itself — gyros V/R, accelerometers V²/R (``curving_bias``)."""
+    F = np.zeros(model.n_dof)
+    lateral = np.array([d.startswith(("y_c", "y_b")) for d in model.dofs], dtype=float)
+    for c in (model.closure or {}).get("controllers", []):
+        absolute = np.flatnonzero(np.abs(c["Sq"] @ lateral) > 1e-12)
+        if absolute.size:
+            raise ModelError(f"steady curving: controller {c['name']!r} reads "
+                             f"{c['sensors'][absolute[0]]!r}, an absolute lateral position, which has "
+                             "no meaning on a curve (use relative sensors)")
+        rows = [model.dofs.index(x) for x in c["states"]]
+        F += c["entry"] @ ((c["bias"][:, 0] * V + c["bias"][:, 1] * V**2) / R)
+        F[rows] += c["entry"][rows] @ (-(c["Sq"] @ offsets))
     return F
 
 

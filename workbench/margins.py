@@ -29,14 +29,42 @@ _UNSTABLE = 1e-9
 
 
 def loop_statespace(model, speed, b, rows, *, input, output, name, sign=1.0):
-    """SISO ``control.StateSpace`` of ``model`` (its own M, C, K) from a generalised force
-    along ``b`` to y = sign·(r_q q + r_v q̇ + r_a q̈), ``rows = (r_q, r_v, r_a)``."""
-    fo = first_order(dataclasses.replace(model, G=np.asarray(b, float)[:, None], actuators=(input,)), speed)
-    r_q, r_v, r_a = rows
+    """``control.StateSpace`` of ``model`` (its own M, C, K) from generalised forces along
+    the columns of ``b`` to y = sign·(r_q q + r_v q̇ + r_a q̈), ``rows = (r_q, r_v, r_a)``
+    (each a vector, or a matrix with one row per output); ``input``/``output`` a name or a
+    list of names."""
+    b = np.asarray(b, float)
+    b = b[:, None] if b.ndim == 1 else b
+    ins = [input] if isinstance(input, str) else list(input)
+    outs = [output] if isinstance(output, str) else list(output)
+    fo = first_order(dataclasses.replace(model, G=b, actuators=tuple(ins)), speed)
+    r_q, r_v, r_a = (np.atleast_2d(r) for r in rows)
     C = sign * (r_q @ fo.Cq + r_v @ fo.Cv + r_a @ fo.Ca)
     D = sign * (r_a @ fo.Da_u)
-    return ct.ss(fo.A, fo.Bu, C[None, :], D.reshape(1, 1), inputs=[input], outputs=[output],
+    return ct.ss(fo.A, fo.Bu, C, D.reshape(len(outs), len(ins)), inputs=ins, outputs=outs,
                  states=list(fo.state_names), name=name)
+
+
+def fed_actuators(model) -> list:
+    """The actuators some feedback (gains or a closed controller) reaches."""
+    return [a for a in model.actuators if any(np.any(u[model.actuators.index(a)]) for u in model.U)]
+
+
+def broken_loops(family, speed, actuators=None):
+    """The return-ratio matrix L(s) with the feedback broken at every actuator in
+    ``actuators`` at once (default: all fed ones); closed loop det(I + L) = 0."""
+    model = as_model(family)
+    speed = _speed(speed)
+    acts = fed_actuators(model) if actuators is None else list(actuators)
+    if not acts:
+        raise ModelError("no feedback reaches any actuator (passive vehicle)")
+    idx = [model.actuators.index(a) for a in acts]
+    G = model.G[:, idx]
+    U = [u[idx] for u in model.U]
+    open_model = dataclasses.replace(model, M=model.M + G @ U[2], C0=model.C0 + G @ U[1],
+                                     K=model.K + G @ U[0], G=G, actuators=tuple(acts))
+    return loop_statespace(open_model, speed, G, U, input=acts, output=[f"-{a}_return" for a in acts],
+                           name="L_multiloop", sign=-1.0)
 
 
 def feedback_at(model, actuator: str):
@@ -136,16 +164,45 @@ class LoopMargins:
         return {k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in d.items()}
 
 
+class Response:
+    """Frequency response C (jωI − A)⁻¹ B + D of a state space, shape (n_ω, n_out, n_in),
+    evaluated from the modal form when A's eigenvectors are well conditioned (one
+    eigendecomposition, reused for every call: grids and root finding alike), else by a
+    batched solve per frequency."""
+
+    def __init__(self, A, B, C, D):
+        A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D))
+        self.n = n = A.shape[0] if A.size else 0
+        self.D = D.reshape(C.shape[0] if n else D.shape[0], -1)
+        self.A, self.B, self.C = A, B.reshape(n, -1), C.reshape(-1, n)
+        self.modal = None
+        if n:
+            lam, V = np.linalg.eig(A)
+            if np.linalg.cond(V) < 1e8:
+                Bm, Cm = np.linalg.solve(V, self.B), self.C @ V
+                self.modal = (lam, (Cm.T[:, :, None] * Bm[:, None, :]).reshape(n, -1))
+
+    def __call__(self, omega) -> np.ndarray:
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        p, m = self.D.shape
+        if self.n == 0:
+            return np.broadcast_to(self.D.astype(complex), (len(w), p, m)).copy()
+        if self.modal is not None:
+            lam, res = self.modal
+            return ((1.0 / (1j * w[:, None] - lam[None, :])) @ res).reshape(len(w), p, m) + self.D
+        Z = 1j * w[:, None, None] * np.eye(self.n) - self.A
+        return self.C @ np.linalg.solve(Z, np.broadcast_to(self.B, (len(w),) + self.B.shape)) + self.D
+
+
+def freqresp(A, B, C, D, omega) -> np.ndarray:
+    """C (jωI − A)⁻¹ B + D at ``omega`` (rad/s), shape (n_ω, n_out, n_in)."""
+    return Response(A, B, C, D)(omega)
+
+
 def siso_response(sys, omega) -> np.ndarray:
-    """C (jωI − A)⁻¹ B + D of a SISO state space at ``omega`` (rad/s), one batched solve."""
-    w = np.atleast_1d(np.asarray(omega, dtype=float))
-    A, B, C, D = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
-    n = A.shape[0]
-    if n == 0:
-        return np.full(len(w), complex(D[0, 0]))
-    Z = 1j * w[:, None, None] * np.eye(n) - A
-    X = np.linalg.solve(Z, np.broadcast_to(B[:, :1], (len(w), n, 1)))
-    return (C[:1] @ X)[:, 0, 0] + D[0, 0]
+    """C (jωI − A)⁻¹ B + D of a SISO state space at ``omega`` (rad/s)."""
+    return Response(sys.A, np.asarray(sys.B)[:, :1] if np.size(sys.B) else sys.B,
+                    np.asarray(sys.C)[:1], np.asarray(sys.D)[:1, :1])(omega)[:, 0, 0]
 
 
 def _speed(speed):
@@ -162,7 +219,7 @@ def _grid(A, cl_poles, omega):
     if omega is not None:
         return np.unique(np.asarray(omega, dtype=float))
     top = max(1e4, 10 * float(np.abs(lam).max(initial=0.0)))
-    w = np.logspace(-4, np.log10(top), 20000)
+    w = np.logspace(-4, np.log10(top), 8000)
     osc = lam[(lam.imag > 0)]
     pts = (osc.imag[:, None] + np.abs(osc.real)[:, None] * np.tan(np.linspace(-1.5, 1.5, 41))).ravel()
     return np.unique(np.concatenate([w, pts[pts > 0]]))
@@ -190,7 +247,8 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
     P = int(np.sum(np.linalg.eigvals(A).real > _UNSTABLE)) if A.size else 0
     Z = int(np.sum(closed_poles.real > _UNSTABLE))
     w = _grid(A, closed_poles, omega)
-    H = siso_response(L, w)
+    resp = Response(A, B, C, D)
+    H = resp(w)[:, 0, 0]
     # Nyquist: winding of 1 + L over ω from −∞ to ∞ (conjugate symmetry), L proper
     ret = 1 + np.concatenate([np.conj(H[::-1]), H])
     N = -int(np.round(np.sum(np.diff(np.unwrap(np.angle(ret)))) / (2 * np.pi)))
@@ -198,17 +256,20 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
         return LoopMargins(actuator, speed_m_s, False, f"closed loop unstable (Z = {Z})",
                            None, None, None, None, None, None, None, 0.0, None, None, None,
                            P, N, Z, Z == N + P)
-    Lw = lambda x: siso_response(L, [x])[0]
+    Lw = lambda x: resp([x])[0, 0, 0]
     # real-axis crossings: sign changes of Im L (refined), and the limits ω = 0 and ω → ∞
     cands = []
     for i in np.flatnonzero(np.sign(H.imag[1:]) != np.sign(H.imag[:-1])):
-        if H.imag[i] == 0:
-            wc = w[i]
-        else:
+        fa, fb = Lw(w[i]).imag, Lw(w[i + 1]).imag
+        if fa == 0 or fb == 0:
+            wc = w[i] if fa == 0 else w[i + 1]
+        elif fa * fb < 0:
             wc = _root(lambda x: Lw(x).imag, w[i], w[i + 1])
+        else:                       # a rounding-level sign flip, not a crossing
+            continue
         cands.append((Lw(wc).real, wc))
     if A.size == 0 or np.linalg.cond(A) < 1e13:
-        cands.append((float(siso_response(L, [0.0])[0].real), 0.0))
+        cands.append((float(Lw(0.0).real), 0.0))
     cands.append((d, math.inf))
     gm = [(-1.0 / r, f) for r, f in cands if r < 0]
     up = [(g, f) for g, f in gm if g > 1]
@@ -219,7 +280,10 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
     pm = dm = pmf = None
     mag = np.abs(H) - 1
     for j in np.flatnonzero(np.sign(mag[1:]) != np.sign(mag[:-1])):
-        f = w[j] if mag[j] == 0 else _root(lambda x: abs(Lw(x)) - 1, w[j], w[j + 1])
+        ga, gb = abs(Lw(w[j])) - 1, abs(Lw(w[j + 1])) - 1
+        if ga * gb > 0:
+            continue
+        f = w[j] if ga == 0 else w[j + 1] if gb == 0 else _root(lambda x: abs(Lw(x)) - 1, w[j], w[j + 1])
         lag = np.angle(-Lw(f)) % (2 * np.pi)               # phase lag that puts L on −1, [0, 2π)
         m = np.degrees(lag) if lag <= np.pi else np.degrees(lag) - 360   # signed: − = lead
         if pm is None or abs(m) < abs(pm):
@@ -236,7 +300,7 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
                             method="bounded", options={"xatol": 1e-10})
         if -r.fun > peak:
             peak, wpk = float(-r.fun), float(math.exp(r.x))
-    for h, f in ((complex(siso_response(L, [0.0])[0]), 0.0), (complex(d), math.inf)):
+    for h, f in ((complex(Lw(0.0)), 0.0), (complex(d), math.inf)):
         if np.isfinite(h) and st(h) > peak:
             peak, wpk = float(st(h)), f
     alpha = 2.0 / peak
@@ -256,3 +320,88 @@ def loop_margins(family, speed, actuator: str = "T_bc", *, omega=None) -> LoopMa
     L, _ = broken_loop(family, speed, actuator)
     poles = np.linalg.eigvals(system_matrix(as_model(family), speed))
     return siso_margins(L, actuator=actuator, speed_m_s=speed, closed_poles=poles, omega=omega)
+
+
+def _mu_upper(Mw, *, sweeps: int = 4, iters: int = 48):
+    """Upper bound of the structured singular value of each M (…, m, m) for a diagonal
+    complex perturbation: min over positive diagonal D of σ̄(D M D⁻¹), which is convex in
+    log D (exact for m ≤ 3).  Vectorised over the leading axis: coordinate-wise ternary
+    search on log d_i ∈ [−12, 12], ``sweeps`` passes."""
+    Mw = np.asarray(Mw)
+    m = Mw.shape[-1]
+    if m == 1:
+        return np.abs(Mw[:, 0, 0])
+    ld = np.zeros((Mw.shape[0], m))
+    norm = lambda x: np.linalg.norm(np.exp(x)[:, :, None] * Mw * np.exp(-x)[:, None, :], 2, axis=(-2, -1))
+    for _ in range(sweeps if m > 2 else 1):
+        for i in range(1, m):
+            lo, hi = np.full(len(Mw), -12.0), np.full(len(Mw), 12.0)
+            for _ in range(iters):
+                a, b = lo + (hi - lo) / 3, hi - (hi - lo) / 3
+                xa, xb = ld.copy(), ld.copy()
+                xa[:, i], xb[:, i] = a, b
+                left = norm(xa) < norm(xb)
+                hi = np.where(left, b, hi)
+                lo = np.where(left, lo, a)
+            ld[:, i] = 0.5 * (lo + hi)
+    return np.minimum(norm(ld), norm(np.zeros_like(ld)))
+
+
+@dataclass(frozen=True)
+class MultiLoopDiskMargin:
+    """Balanced disk margin for simultaneous, independent gain/phase changes at every
+    ``actuators`` input: α = 2/max_ω μ(S − T) (μ upper bound by diagonal scaling, exact for
+    up to three loops), with the equivalent gain factor and phase (deg).  0 when the
+    closed loop is unstable."""
+
+    actuators: tuple
+    speed_m_s: float
+    disk_alpha: float
+    disk_gain_factor: float | None
+    disk_phase_deg: float | None
+    disk_freq: float | None
+    closed_loop_stable: bool
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d["actuators"] = list(self.actuators)
+        return {k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in d.items()}
+
+
+def multiloop_disk_margin(family, speed, actuators=None, *, omega=None) -> MultiLoopDiskMargin:
+    """Multi-loop (simultaneous) balanced disk margin at the plant inputs ``actuators``."""
+    speed = _speed(speed)
+    model = as_model(family)
+    L = broken_loops(model, speed, actuators)
+    acts = tuple(a.removeprefix("-").removesuffix("_return") for a in L.output_labels)
+    poles = np.linalg.eigvals(system_matrix(model, speed))
+    if np.any(poles.real > _UNSTABLE):
+        return MultiLoopDiskMargin(acts, speed, 0.0, None, None, None, False)
+    A, B, C, D = (np.asarray(x, float) for x in (L.A, L.B, L.C, L.D))
+    w = _grid(A, poles, omega)
+    m = D.shape[0]
+    I = np.eye(m)
+
+    resp = Response(A, B, C, D)
+
+    def st(ws):
+        S = np.linalg.inv(I + resp(ws))
+        return S - (I - S)                                  # S − T, T = I − S
+
+    coarse = w[:: max(1, len(w) // 4000)]
+    mu = _mu_upper(st(coarse))
+    k = int(np.argmax(mu))
+    peak, wpk = float(mu[k]), float(coarse[k])
+    if 0 < k < len(coarse) - 1:
+        r = minimize_scalar(lambda u: -_mu_upper(st(math.exp(u)))[0],
+                            bounds=(math.log(coarse[k - 1]), math.log(coarse[k + 1])), method="bounded",
+                            options={"xatol": 1e-8})
+        if -r.fun > peak:
+            peak, wpk = float(-r.fun), float(math.exp(r.x))
+    S_inf = np.linalg.inv(I + D)
+    top = float(_mu_upper((S_inf - (I - S_inf))[None])[0])
+    if top > peak:
+        peak, wpk = top, math.inf
+    alpha = 2.0 / peak
+    gain = (1 + alpha / 2) / (1 - alpha / 2) if alpha < 2 else math.inf
+    return MultiLoopDiskMargin(acts, speed, alpha, gain, float(np.degrees(2 * np.arctan(alpha / 2))), wpk, True)

@@ -114,10 +114,17 @@ def critical_speeds(family, speed_range=(1.0, 150.0), *, grid_step=0.25, xtol=0.
         raise ModelError(f"grid_step = {grid_step!r}: must be > 0 (m/s)")
     n = max(2, int(np.ceil((hi - lo) / grid_step)) + 1)
     V = np.linspace(lo, hi, n)
-    a = spectral_abscissa(model, V) - UNSTABLE_TOL
-    unstable = a > 0
+    return crossings_on_grid(model, V, spectral_abscissa(model, V), xtol=xtol)
+
+
+def crossings_on_grid(model, V, abscissa, *, xtol=0.01) -> CriticalSpeeds:
+    """:class:`CriticalSpeeds` from the spectral abscissa on an increasing speed grid
+    ``V`` (m/s): each sign change brackets a crossing, refined by Brent's method to
+    ``xtol`` (m/s) on the model itself."""
+    unstable = np.asarray(abscissa) - UNSTABLE_TOL > 0
     crossings = []
     f = lambda v: spectral_abscissa(model, v)[0] - UNSTABLE_TOL
+    lo, hi = float(V[0]), float(V[-1])
     for i in np.flatnonzero(unstable[1:] != unstable[:-1]):
         vc = brentq(f, V[i], V[i + 1], xtol=xtol)
         direction = "loses" if unstable[i + 1] else "regains"
