@@ -1,9 +1,9 @@
 """Controllers acting on the vehicle models (thesis Ch. 6–8 and modern designs)."""
 from .asymmetric import passive_asymmetric
+from .convert import as_controller, gains_controller
 from .gains import GeneralGains
 from .steering import relative_steering, steering_scale
+from .systems import close_loop, relative_steering_controller
 
-__all__ = ["GeneralGains", "passive_asymmetric", "relative_steering", "steering_scale"]
-from .systems import close_loop, relative_steering_controller  # noqa: E402
-
-__all__ += ["close_loop", "relative_steering_controller"]
+__all__ = ["GeneralGains", "as_controller", "close_loop", "gains_controller", "passive_asymmetric",
+           "relative_steering", "relative_steering_controller", "steering_scale"]

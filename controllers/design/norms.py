@@ -1,0 +1,77 @@
+"""Closed loops of the generalised plant and their norms, each by two independent paths.
+
+H2 norm of a stable, strictly proper G = (A, B, C): ‖G‖₂² = trace(C P Cᵀ) with the
+controllability Gramian A P + P Aᵀ + B Bᵀ = 0 (Lyapunov), and independently
+‖G‖₂² = (1/π) ∫₀^∞ ‖G(jω)‖_F² dω (frequency integration).  With unit-intensity white
+noise in, ‖G‖₂² is the output's mean square.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sl
+
+from plants import ModelError
+
+
+def closed_loop(blocks, Ak, Bk, Ck, Dk):
+    """(A, B, C, D) from w to z of the plant blocks (A, B1, B2, C1, C2, D11, D12, D21, D22)
+    closed with u = C_k x_k + D_k y, ẋ_k = A_k x_k + B_k y (the static loop through D22
+    solved exactly)."""
+    A, B1, B2, C1, C2, D11, D12, D21, D22 = blocks
+    nk = Ak.shape[0]
+    E = np.eye(B2.shape[1]) - Dk @ D22
+    if np.linalg.cond(E) > 1e12:
+        raise ModelError("the controller's feedthrough makes I − D_k D22 singular (an ill-posed loop)")
+    Ei = np.linalg.inv(E)                       # u = Ei (C_k x_k + D_k C2 x + D_k D21 w)
+    Fu_x, Fu_k, Fu_w = Ei @ Dk @ C2, Ei @ Ck, Ei @ Dk @ D21
+    y_x, y_k, y_w = C2 + D22 @ Fu_x, D22 @ Fu_k, D21 + D22 @ Fu_w
+    Acl = np.block([[A + B2 @ Fu_x, B2 @ Fu_k], [Bk @ y_x, Ak + Bk @ y_k]]) if nk else A + B2 @ Fu_x
+    Bcl = np.vstack([B1 + B2 @ Fu_w, Bk @ y_w]) if nk else B1 + B2 @ Fu_w
+    Ccl = np.hstack([C1 + D12 @ Fu_x, D12 @ Fu_k]) if nk else C1 + D12 @ Fu_x
+    Dcl = D11 + D12 @ Fu_w
+    return Acl, Bcl, Ccl, Dcl
+
+
+def h2_lyapunov(A, B, C, D=None) -> float:
+    """‖(A, B, C)‖₂ from the controllability Gramian; inf if A is not Hurwitz or D ≠ 0."""
+    if D is not None and np.any(np.abs(D) > 0):
+        return float("inf")
+    if np.linalg.eigvals(A).real.max() >= 0:
+        return float("inf")
+    P = sl.solve_continuous_lyapunov(A, -B @ B.T)
+    return float(np.sqrt(max(np.trace(C @ P @ C.T), 0.0)))
+
+
+def h2_frequency(A, B, C, *, n: int = 4000) -> float:
+    """‖(A, B, C)‖₂ by integrating ‖G(jω)‖_F² on a log grid packed around the poles, with
+    the tails in closed form (G(jω) ≈ G(0) below the grid, ≈ CB/(jω) above it)."""
+    lam = np.linalg.eigvals(A)
+    if lam.real.max() >= 0:
+        return float("inf")
+    lo = 1e-3 * max(np.abs(lam).min(), 1e-6)
+    hi = 1e3 * np.abs(lam).max()
+    w = np.logspace(np.log10(lo), np.log10(hi), n)
+    osc = lam[lam.imag > 0]
+    pts = (osc.imag[:, None] + np.abs(osc.real)[:, None] * np.tan(np.linspace(-1.55, 1.55, 61))).ravel()
+    w = np.unique(np.concatenate([w, pts[(pts > lo) & (pts < hi)]]))
+    # modal form for speed; fall back to solves when the eigenvectors are ill-conditioned
+    ev, V = np.linalg.eig(A)
+    if np.linalg.cond(V) < 1e8:
+        Bm, Cm = np.linalg.solve(V, B), C @ V
+        res = (Cm.T[:, :, None] * Bm[:, None, :]).reshape(len(ev), -1)        # residues per pole
+        G = ((1.0 / (1j * w[:, None] - ev[None, :])) @ res).reshape(len(w), C.shape[0], B.shape[1])
+    else:
+        G = C @ np.linalg.solve(1j * w[:, None, None] * np.eye(A.shape[0]) - A,
+                                np.broadcast_to(B, (len(w),) + B.shape))
+    f = np.sum(np.abs(G) ** 2, axis=(1, 2))
+    G0 = C @ np.linalg.solve(-A, B)
+    total = np.trapezoid(f * w, np.log(w)) + np.sum(np.abs(G0) ** 2) * w[0] + np.sum(np.abs(C @ B) ** 2) / w[-1]
+    return float(np.sqrt(total / np.pi))
+
+
+def rms_per_output(A, B, C) -> np.ndarray:
+    """RMS of each output row for unit white noise in (Lyapunov); inf if unstable."""
+    if np.linalg.eigvals(A).real.max() >= 0:
+        return np.full(C.shape[0], np.inf)
+    P = sl.solve_continuous_lyapunov(A, -B @ B.T)
+    return np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", C, P, C), 0.0))
