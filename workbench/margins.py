@@ -19,6 +19,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from plants import ModelError
+from plants.lti import Response
 from plants.realization import first_order, system_matrix
 from plants.units import speed_to_si
 
@@ -162,36 +163,6 @@ class LoopMargins:
     def to_dict(self) -> dict:
         d = dataclasses.asdict(self)
         return {k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in d.items()}
-
-
-class Response:
-    """Frequency response C (jωI − A)⁻¹ B + D of a state space, shape (n_ω, n_out, n_in),
-    evaluated from the modal form when A's eigenvectors are well conditioned (one
-    eigendecomposition, reused for every call: grids and root finding alike), else by a
-    batched solve per frequency."""
-
-    def __init__(self, A, B, C, D):
-        A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D))
-        self.n = n = A.shape[0] if A.size else 0
-        self.D = D.reshape(C.shape[0] if n else D.shape[0], -1)
-        self.A, self.B, self.C = A, B.reshape(n, -1), C.reshape(-1, n)
-        self.modal = None
-        if n:
-            lam, V = np.linalg.eig(A)
-            if np.linalg.cond(V) < 1e8:
-                Bm, Cm = np.linalg.solve(V, self.B), self.C @ V
-                self.modal = (lam, (Cm.T[:, :, None] * Bm[:, None, :]).reshape(n, -1))
-
-    def __call__(self, omega) -> np.ndarray:
-        w = np.atleast_1d(np.asarray(omega, dtype=float))
-        p, m = self.D.shape
-        if self.n == 0:
-            return np.broadcast_to(self.D.astype(complex), (len(w), p, m)).copy()
-        if self.modal is not None:
-            lam, res = self.modal
-            return ((1.0 / (1j * w[:, None] - lam[None, :])) @ res).reshape(len(w), p, m) + self.D
-        Z = 1j * w[:, None, None] * np.eye(self.n) - self.A
-        return self.C @ np.linalg.solve(Z, np.broadcast_to(self.B, (len(w),) + self.B.shape)) + self.D
 
 
 def freqresp(A, B, C, D, omega) -> np.ndarray:

@@ -11,6 +11,7 @@ import numpy as np
 import scipy.linalg as sl
 
 from plants import ModelError
+from plants.lti import Response
 
 
 def closed_loop(blocks, Ak, Bk, Ck, Dk):
@@ -42,7 +43,7 @@ def h2_lyapunov(A, B, C, D=None) -> float:
     return float(np.sqrt(max(np.trace(C @ P @ C.T), 0.0)))
 
 
-def h2_frequency(A, B, C, *, n: int = 4000) -> float:
+def h2_frequency(A, B, C, *, n: int = 2000) -> float:
     """‖(A, B, C)‖₂ by integrating ‖G(jω)‖_F² on a log grid packed around the poles, with
     the tails in closed form (G(jω) ≈ G(0) below the grid, ≈ CB/(jω) above it)."""
     lam = np.linalg.eigvals(A)
@@ -52,17 +53,9 @@ def h2_frequency(A, B, C, *, n: int = 4000) -> float:
     hi = 1e3 * np.abs(lam).max()
     w = np.logspace(np.log10(lo), np.log10(hi), n)
     osc = lam[lam.imag > 0]
-    pts = (osc.imag[:, None] + np.abs(osc.real)[:, None] * np.tan(np.linspace(-1.55, 1.55, 61))).ravel()
+    pts = (osc.imag[:, None] + np.abs(osc.real)[:, None] * np.tan(np.linspace(-1.55, 1.55, 41))).ravel()
     w = np.unique(np.concatenate([w, pts[(pts > lo) & (pts < hi)]]))
-    # modal form for speed; fall back to solves when the eigenvectors are ill-conditioned
-    ev, V = np.linalg.eig(A)
-    if np.linalg.cond(V) < 1e8:
-        Bm, Cm = np.linalg.solve(V, B), C @ V
-        res = (Cm.T[:, :, None] * Bm[:, None, :]).reshape(len(ev), -1)        # residues per pole
-        G = ((1.0 / (1j * w[:, None] - ev[None, :])) @ res).reshape(len(w), C.shape[0], B.shape[1])
-    else:
-        G = C @ np.linalg.solve(1j * w[:, None, None] * np.eye(A.shape[0]) - A,
-                                np.broadcast_to(B, (len(w),) + B.shape))
+    G = Response(A, B, C, np.zeros((C.shape[0], B.shape[1])))(w)
     f = np.sum(np.abs(G) ** 2, axis=(1, 2))
     G0 = C @ np.linalg.solve(-A, B)
     total = np.trapezoid(f * w, np.log(w)) + np.sum(np.abs(G0) ** 2) * w[0] + np.sum(np.abs(C @ B) ** 2) / w[-1]
