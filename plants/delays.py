@@ -6,8 +6,11 @@ delay-normalised Bessel filter (``scipy.signal.besselap(n, norm='delay')``,
 which finds them by a robust root iteration rather than from polynomial
 coefficients).  Each real pole or complex pair becomes one first- or
 second-order all-pass section with unit DC gain, scaled so that its A matrix
-has entries of the size of the pole; the sections are cascaded.  No
-high-order polynomial is ever formed.
+has entries of the size of the pole (gains √(2a): each section, and so the
+cascade, is balanced, both Gramians the identity); the sections are cascaded.
+No high-order polynomial is ever formed.  The cascade is still intrinsically
+non-normal: ``eigvals`` of ``pade_delay(0.34, 56)``'s A (entries below 900)
+misses its poles by tens of per cent, so read them from the construction.
 
 Accuracy, measured (|P(jω) − e^{-jωτ}| ≤ 1e-3): up to ωτ ≈ 0.8 n for n = 4,
 ≈ 1.1 n for n = 8, ≈ 1.6 n for n = 32.
@@ -23,6 +26,11 @@ from .errors import ModelError
 
 #: Largest order computed as one Padé approximant; longer delays are split.
 MAX_SECTION_ORDER = 48
+#: Largest total Padé order (states of one delay chain) that is realised; more is
+#: refused with a :class:`~plants.errors.ModelError` before any array is allocated.
+#: 2000 covers the RPB at 30 Hz down to about 5 mph (1713 states; its 15.24 m carbody
+#: gap alone needs ωτ + 2 ≈ 1290); raise it by assigning ``plants.delays.MAX_PADE_ORDER``.
+MAX_PADE_ORDER = 2000
 
 
 def auto_order(tau: float, omega_max: float) -> int:
@@ -30,6 +38,14 @@ def auto_order(tau: float, omega_max: float) -> int:
     if tau <= 0:
         return 0
     return max(4, int(math.ceil(omega_max * tau)) + 2)
+
+
+def check_order(order, what: str = "pade_order") -> None:
+    """Refuse a total Padé order above :data:`MAX_PADE_ORDER` (read at call time)."""
+    if order > MAX_PADE_ORDER:
+        raise ModelError(
+            f"{what} = {order}: exceeds plants.delays.MAX_PADE_ORDER = {MAX_PADE_ORDER} "
+            f"states; lower bandwidth_hz or pade_order, or raise plants.delays.MAX_PADE_ORDER")
 
 
 def _allpass_sections(tau: float, order: int):
@@ -60,6 +76,7 @@ def pade_delay(tau: float, order: int):
         raise ModelError(f"pade_order = {order!r}: expected an integer >= 0")
     if tau < 0 or not math.isfinite(tau):
         raise ModelError(f"delay {tau!r} s: must be finite and >= 0")
+    check_order(order)
     if order == 0 or tau == 0:
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
     n_split = -(-order // MAX_SECTION_ORDER)

@@ -22,6 +22,7 @@ import math
 import control as ct
 import numpy as np
 
+from . import delays
 from .delays import auto_order, cascade, pade_delay
 from .errors import ModelError, SignalError
 from .realization import first_order
@@ -33,16 +34,21 @@ def rail_chain(offsets, speed, pade_order, omega_max):
     """State space of the axle taps: w = C x + D u, ẋ = A x + B u (u = rail position).
 
     Returns (A, B, C, D, state_names, orders), one Padé block per gap between
-    consecutive distinct axle offsets.
+    consecutive distinct axle offsets.  The chain is the balanced cascade of
+    :func:`plants.delays.pade_delay` (Gramians I), unscaled.  The total order is
+    checked against :data:`plants.delays.MAX_PADE_ORDER` before anything is built.
     """
     offsets = np.asarray(offsets, dtype=float)
     uniq = np.unique(offsets)
-    blocks, names, orders = [], [], []
-    for gap_i, (a, b) in enumerate(zip(uniq[:-1], uniq[1:])):
-        tau = (b - a) / speed
-        order = auto_order(tau, omega_max) if pade_order is None else int(pade_order)
+    taus = np.diff(uniq) / speed
+    orders = [auto_order(t, omega_max) if pade_order is None else pade_order for t in taus]
+    if any(not isinstance(o, (int, np.integer)) or o < 0 for o in orders):
+        raise ModelError(f"pade_order = {pade_order!r}: expected an integer >= 0 or None")
+    orders = [int(o) for o in orders]
+    delays.check_order(sum(orders), what=f"total Padé order {orders}, sum")
+    blocks, names = [], []
+    for gap_i, (tau, order) in enumerate(zip(taus, orders)):
         blocks.append(pade_delay(tau, order))
-        orders.append(order)
         names += [f"pade{gap_i + 1}_{k + 1}" for k in range(blocks[-1][0].shape[0])]
     nr = len(names)
     A, B, _, _, taps = cascade(blocks, taps=True)

@@ -5,6 +5,7 @@ import pytest
 
 import plants
 from plants import ModelError, SignalError
+from plants import delays
 from plants.statespace import pade_error
 from conftest import MPH
 
@@ -41,6 +42,24 @@ def test_fixed_orders_reported(baseline, order):
     print(order, {k: f"{v:.1e}" for k, v in errs.items()})
     if order >= 16:
         assert errs["lmo", 100] < 1e-8 and errs["lmo", 200] < 1e-8
+
+
+def test_pade_order_is_capped(baseline):
+    """issue 9: a huge bandwidth or order is refused before any array is allocated,
+    naming the order asked for and the limit; raising the limit lets it through."""
+    plant = plants.build(baseline, "rpb", speed=100 * MPH)
+    with pytest.raises(ModelError, match=r"MAX_PADE_ORDER = 2000.*raise plants\.delays\.MAX_PADE_ORDER"):
+        plant.to_statespace(bandwidth_hz=1e9)
+    with pytest.raises(ModelError, match=r"sum = 3000000"):
+        plant.to_statespace(pade_order=10**6)
+    with pytest.raises(ModelError, match=r"pade_order = 5000"):
+        delays.pade_delay(1.0, 5000)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(delays, "MAX_PADE_ORDER", 81)     # default orders 13 + 56 + 13 = 82
+        with pytest.raises(ModelError, match="= 81"):
+            plant.to_statespace()
+        mp.setattr(delays, "MAX_PADE_ORDER", 82)
+        assert plant.to_statespace().nstates == 12 + 82
 
 
 @pytest.mark.parametrize("carbody,truck,yaw", [("lmo", "rc", "parallel"), ("rpb", "riw", "parallel"),
