@@ -6,14 +6,17 @@ Construction
    (:mod:`plants.realization`).
 2. A rail subsystem produces the axle inputs from the single rail input: the
    distinct axle offsets are sorted and joined by a chain of Padé delay
-   sections (:mod:`plants.delays`), each axle a tap, so
-   w = C_r x_r + D_r y_rf and ẇ = C_r A_r x_r + C_r B_r y_rf + D_r ẏ_rf.
-3. The ẏ_rf term is removed exactly by the change of state variable
-   x̃ = x − B_ẇ D_r y_rf, which leaves a proper system in y_rf.  An output
-   that still needs ẏ_rf (e.g. a truck acceleration, whose creep force acts
-   directly on the rail velocity) cannot be realised from y_rf: asking for it
-   is an error; build with ``rail_input='v_rf'`` (rail lateral velocity, an
-   integrator added) to get it.
+   sections (:mod:`plants.delays`), each axle a tap: w = C_r x_r + D_r y_rf.
+3. The ẇ term is removed exactly by the change of state variable
+   x̃ = x − B_ẇ w (the vehicle states B_ẇ touches carry the suffix ``_shift``):
+   dx̃/dt = A x̃ + (A B_ẇ + B_w) w + B_u u, proper in y_rf and free of the
+   derivative of the delay chain.  An output that still needs ẇ (e.g. a truck
+   acceleration, whose creep force acts directly on the rail velocity) cannot
+   be realised from y_rf: asking for it is an error; build with
+   ``rail_input='v_rf'`` (rail lateral velocity, an integrator added) to get it.
+4. The Padé states are scaled by one power of two σ (exact in floating point)
+   so that the coupling block σ (A B_ẇ + B_w) C_r is of the size of the vehicle
+   block A (:func:`chain_scale`).
 """
 from __future__ import annotations
 
@@ -60,9 +63,26 @@ def rail_chain(offsets, speed, pade_order, omega_max):
     return A, B, C, D, names, orders
 
 
+def chain_scale(A_vehicle, coupling) -> float:
+    """The power of two σ that brings ‖σ·coupling‖₂ to ‖A_vehicle‖₂ (within √2).
+
+    Scaling the Padé states x_r = σ z multiplies their coupling into the vehicle
+    rows and their output columns by σ, divides their input rows by σ and leaves
+    the chain's own block unchanged; a power of two makes it exact.  1 when there
+    is no coupling (no delay states).
+    """
+    nc = np.linalg.norm(coupling, 2) if coupling.size else 0.0
+    if nc == 0.0:
+        return 1.0
+    return 2.0 ** round(math.log2(np.linalg.norm(A_vehicle, 2) / nc))
+
+
 def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
                   bandwidth_hz: float = 30.0, rail_input: str = "y_rf"):
     """State space of ``plant`` as a ``control.StateSpace``.
+
+    The equations of motion (Jeffcoat's, assembled from Eqs. 3.3.1–3.5.18) with the
+    axle delays of Eqs. 3.6.1–3.6.2 (y_rb = y_rf·Δ[τ]) as Padé sections.
 
     Parameters
     ----------
@@ -70,14 +90,37 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         Padé order of every delay block; ``None`` chooses, per block, the order
         that keeps that delay accurate to about 1e-3 up to ``bandwidth_hz``
         (:func:`plants.delays.auto_order`).  ``0`` drops the delays (τ → 0).
+        A total above :data:`plants.delays.MAX_PADE_ORDER` is refused.
     outputs : list of str or Output, optional
         Default: every named output realisable from ``rail_input``; the ones left out
         (they respond directly to the rail velocity) are listed in the returned
         system's ``dropped_outputs``.
     inputs : list of str, optional
         Subset of ``['y_rf' (or 'v_rf'), 'F_bc…', 'T_bc…']``; default all.
+    bandwidth_hz : float
+        Band (Hz) over which the default Padé orders follow the exact delays.
     rail_input : {'y_rf', 'v_rf'}
         Rail centreline position (m) at the leading axle, or its rate (m/s).
+
+    Returns
+    -------
+    control.StateSpace
+        States: the vehicle's (SI; ``_shift`` ones are x − B_ẇ w), then the Padé
+        states ``padeK_J`` (block K, scaled by the power of two ``sys.pade_scale``;
+        with ``v_rf`` the rail position ``y_rf`` first).  Attributes ``pade_orders``,
+        ``dropped_outputs``, ``vehicle_states`` (number of leading vehicle states),
+        ``pade_scale``.
+
+    Notes
+    -----
+    A is block upper triangular [[A_vehicle, coupling], [0, A_chain]], so
+    ``numpy.linalg.eigvals(sys.A)`` returns the vehicle poles to ~1e-14
+    (:meth:`plants.Plant.poles`), but **not** the Padé poles: a long all-pass
+    cascade is intrinsically non-normal (``pade_delay(0.34, 56)`` alone, entries
+    below 900, gives its poles from ``eigvals`` with tens of per cent error).
+    Take delay poles from :func:`plants.delays.pade_delay`'s construction, never
+    from eig(A).  python-control's ``hankel_singular_values`` (square roots of
+    eig(Wc·Wo)) turns NaN on these 50–170-state systems.
     """
     if rail_input not in ("y_rf", "v_rf"):
         raise ModelError(f"rail_input={rail_input!r}: expected 'y_rf' or 'v_rf'")
@@ -87,21 +130,26 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     fo = first_order(m, plant.speed)
     Ar, Br, Cw, Dw, rnames, orders = rail_chain(m.axle_offsets, plant.speed, pade_order,
                                                 2 * math.pi * bandwidth_hz)
-    Cwd, Dwd, E = Cw @ Ar, Cw @ Br, Dw
+    Cwd, Dwd = Cw @ Ar, Cw @ Br            # ẇ = Cwd x_r + Dwd y_rf + Dw ẏ_rf
+    pade = slice(0, None)
     if rail_input == "v_rf":
         # integrator r = ∫v drives the chain: w = [Dw, Cw][r; xr],
         # ẇ = Cw Ar xr + Cw Br r + Dw v — no derivative of the input remains
         nr = Ar.shape[0]
         Cw, Cwd, Dwd = np.hstack([Dw, Cw]), np.hstack([Dwd, Cwd]), Dw
-        Dw, E = np.zeros_like(Dw), np.zeros_like(Dw)
+        Dw = np.zeros_like(Dw)
         Ar = np.block([[np.zeros((1, 1)), np.zeros((1, nr))], [Br, Ar]])
         Br = np.vstack([np.ones((1, 1)), np.zeros((nr, 1))])
         rnames = ["y_rf"] + rnames
-    shift = fo.Bwd @ E                                   # x̃ = x - shift·u_r
-    A = np.block([[fo.A, fo.Bw @ Cw + fo.Bwd @ Cwd], [np.zeros((Ar.shape[0], fo.A.shape[0])), Ar]])
-    B_r = np.vstack([fo.A @ shift + fo.Bw @ Dw + fo.Bwd @ Dwd, Br])
-    B_u = np.vstack([fo.Bu, np.zeros((Ar.shape[0], fo.Bu.shape[1]))])
-    nx = fo.A.shape[0]
+        pade = slice(1, None)
+    E = fo.A @ fo.Bwd + fo.Bw                   # dx̃/dt = A x̃ + E w + Bu u,  x̃ = x − Bwd w
+    s = np.ones(Ar.shape[0])
+    s[pade] = sigma = chain_scale(fo.A, E @ Cw[:, pade])
+    Ar, Br, Cw, Cwd = Ar * s / s[:, None], Br / s[:, None], Cw * s, Cwd * s
+    nx, nr = fo.A.shape[0], Ar.shape[0]
+    A = np.block([[fo.A, E @ Cw], [np.zeros((nr, nx)), Ar]])
+    B_r = np.vstack([E @ Dw, Br])
+    B_u = np.vstack([fo.Bu, np.zeros((nr, fo.Bu.shape[1]))])
 
     all_outs = list(m.outputs) if outputs is None else (
         [outputs] if isinstance(outputs, str) else list(outputs))
@@ -109,11 +157,11 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     for name in all_outs:
         o = plant.output(name)
         Cy = o.q_row @ fo.Cq + o.v_row @ fo.Cv + o.a_row @ fo.Ca
-        Dyw = o.a_row @ fo.Da_w + o.w_row
+        Dyw = Cy @ fo.Bwd + o.a_row @ fo.Da_w + o.w_row          # x = x̃ + Bwd w
         Dywd = o.a_row @ fo.Da_wd
         Dyu = o.a_row @ fo.Da_u
         # any direct dependence on ẇ is improper in y_rf (test Dywd itself: with an
-        # odd Padé order the front and delayed rear terms can cancel in Dywd @ E)
+        # odd Padé order the front and delayed rear terms can cancel in Dywd @ Dw)
         improper = rail_input == "y_rf" and np.abs(Dywd).max() > _TOL * max(np.abs(fo.Da_wd).max(), 1e-300)
         if improper:
             if outputs is None:
@@ -124,7 +172,7 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
                 f"proper state space from input 'y_rf'; use rail_input='v_rf'"
             )
         rows_C.append(np.concatenate([Cy, Dyw @ Cw + Dywd @ Cwd]))
-        rows_Dr.append(Cy @ shift + Dyw @ Dw + Dywd @ Dwd)
+        rows_Dr.append(Dyw @ Dw + Dywd @ Dwd)
         rows_Du.append(Dyu)
         names.append(o.name)
     C = np.array(rows_C).reshape(len(names), A.shape[0])
@@ -139,9 +187,8 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     B_all = np.hstack([B_r, B_u])
     D_all = np.hstack([D_r, D_u])
     sel = [in_names.index(i) for i in chosen]
-    state_names = [
-        (n + "_shift" if np.any(np.abs(shift[k]) > 0) else n) for k, n in enumerate(fo.state_names)
-    ] + rnames
+    shifted = np.any(fo.Bwd != 0, axis=1)
+    state_names = [n + "_shift" if shifted[k] else n for k, n in enumerate(fo.state_names)] + rnames
     c = m.config
     sys = ct.ss(A, B_all[:, sel], C, D_all[:, sel], inputs=chosen, outputs=names,
                 states=state_names,
@@ -149,6 +196,7 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     sys.pade_orders = tuple(orders)
     sys.dropped_outputs = tuple(dropped)
     sys.vehicle_states = nx
+    sys.pade_scale = sigma
     return sys
 
 

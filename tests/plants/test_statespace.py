@@ -31,17 +31,31 @@ def test_default_pade_meets_bound(baseline, carbody, mph):
     assert err < DEFAULT_BOUND
 
 
-@pytest.mark.parametrize("order", [2, 4, 8, 16, 32])
-def test_fixed_orders_reported(baseline, order):
-    """The README table: worst error for each fixed order; more order never hurts much
-    and order 32 on the LMO (τ = 2kh/V only) is essentially exact."""
-    errs = {}
-    for carbody in ("lmo", "rpb"):
-        for mph in (100, 200):
-            errs[carbody, mph] = pade_error(plants.build(baseline, carbody, speed=mph * MPH), order)
-    print(order, {k: f"{v:.1e}" for k, v in errs.items()})
-    if order >= 16:
-        assert errs["lmo", 100] < 1e-8 and errs["lmo", 200] < 1e-8
+#: README table: worst relative error of the carbody accelerations over 0.1–30 Hz for a
+#: fixed Padé order per block, (carbody, mph) -> error.
+FIXED_ORDER_TABLE = {
+    2: {("lmo", 100): 11, ("lmo", 200): 1.0, ("rpb", 100): 2.0e2, ("rpb", 200): 1.1e2},
+    4: {("lmo", 100): 8.7, ("lmo", 200): 3.3e-2, ("rpb", 100): 2.6e2, ("rpb", 200): 84},
+    8: {("lmo", 100): 1.8e-2, ("lmo", 200): 1.7e-7, ("rpb", 100): 41, ("rpb", 200): 38},
+    16: {("lmo", 100): 5.8e-12, ("lmo", 200): 2.0e-11, ("rpb", 100): 10, ("rpb", 200): 6.0e-2},
+    32: {("lmo", 100): 5.1e-12, ("lmo", 200): 2.0e-11, ("rpb", 100): 7.6e-3, ("rpb", 200): 7.4e-11},
+}
+#: Below this the entry is the realisation's rounding, not the Padé approximant's error.
+ROUNDING_LEVEL = 1e-9
+
+
+@pytest.mark.parametrize("order", sorted(FIXED_ORDER_TABLE))
+def test_fixed_orders_match_readme_table(baseline, order):
+    """Each fixed order's error is the README's: within 25 % where it is the Padé
+    approximant's own (the table has two significant digits; a different approximant or
+    realisation moves it by more), and below ROUNDING_LEVEL where the table shows
+    rounding (~1e-11).  The unscaled realisation gave 2.7e-8 at RPB 200 mph, order 32."""
+    for (carbody, mph), table in FIXED_ORDER_TABLE[order].items():
+        err = pade_error(plants.build(baseline, carbody, speed=mph * MPH), order)
+        if table < ROUNDING_LEVEL:
+            assert err < ROUNDING_LEVEL, (carbody, mph, err)
+        else:
+            assert table / 1.25 < err < table * 1.25, (carbody, mph, err, table)
 
 
 def test_pade_order_is_capped(baseline):
