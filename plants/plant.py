@@ -128,15 +128,19 @@ class Plant:
         return FrequencyResponse(omega, tuple(o.name for o in outs), tuple(ins), data, units)
 
     def to_statespace(self, pade_order=None, outputs=None, inputs=None, *,
-                      bandwidth_hz: float = 30.0, rail_input: str = RAIL_INPUT):
+                      bandwidth_hz: float = 30.0, rail_input: str = RAIL_INPUT,
+                      reduced_order=None):
         """python-control ``StateSpace`` with named inputs, outputs and states.
 
         See :func:`plants.statespace.to_statespace` for the construction (ẇ
-        removed by a change of state variable, delays as cascaded Padé sections).
+        removed by a change of state variable, delays as cascaded Padé sections
+        scaled to the vehicle block) and for ``reduced_order`` (balanced
+        truncation with its Hankel singular values and error bound).
         """
         from .statespace import to_statespace
         return to_statespace(self, pade_order=pade_order, outputs=outputs, inputs=inputs,
-                             bandwidth_hz=bandwidth_hz, rail_input=rail_input)
+                             bandwidth_hz=bandwidth_hz, rail_input=rail_input,
+                             reduced_order=reduced_order)
 
 
 def _as_list(x):

@@ -21,6 +21,7 @@ Construction
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import control as ct
 import numpy as np
@@ -29,6 +30,7 @@ from . import delays
 from .delays import auto_order, cascade, pade_delay
 from .errors import ModelError, SignalError
 from .realization import first_order
+from .reduction import balanced_realization, balanced_truncation, error_bound, truncate
 
 _TOL = 1e-12
 
@@ -78,7 +80,7 @@ def chain_scale(A_vehicle, coupling) -> float:
 
 
 def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
-                  bandwidth_hz: float = 30.0, rail_input: str = "y_rf"):
+                  bandwidth_hz: float = 30.0, rail_input: str = "y_rf", reduced_order=None):
     """State space of ``plant`` as a ``control.StateSpace``.
 
     The equations of motion (Jeffcoat's, assembled from Eqs. 3.3.1–3.5.18) with the
@@ -101,6 +103,14 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         Band (Hz) over which the default Padé orders follow the exact delays.
     rail_input : {'y_rf', 'v_rf'}
         Rail centreline position (m) at the leading axle, or its rate (m/s).
+    reduced_order : int, optional
+        Return the balanced truncation of this order instead
+        (:func:`plants.reduction.balanced_truncation`): poles with Re ≥
+        −``plants.reduction.STABILITY_MARGIN`` (1e-6 rad/s; e.g. the ``v_rf``
+        integrator) are kept exactly, the stable part is
+        truncated; the result carries ``hankel_singular_values``, ``error_bound``
+        (2·Σ discarded σ, an H∞ bound against this full system, in each output's
+        unit per input unit), ``order`` and ``full_order``; ``vehicle_states`` is 0.
 
     Returns
     -------
@@ -120,7 +130,7 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     below 900, gives its poles from ``eigvals`` with tens of per cent error).
     Take delay poles from :func:`plants.delays.pade_delay`'s construction, never
     from eig(A).  python-control's ``hankel_singular_values`` (square roots of
-    eig(Wc·Wo)) turns NaN on these 50–170-state systems.
+    eig(Wc·Wo)) turns NaN on these 50–170-state systems; use ``reduced_order``.
     """
     if rail_input not in ("y_rf", "v_rf"):
         raise ModelError(f"rail_input={rail_input!r}: expected 'y_rf' or 'v_rf'")
@@ -193,11 +203,53 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     sys = ct.ss(A, B_all[:, sel], C, D_all[:, sel], inputs=chosen, outputs=names,
                 states=state_names,
                 name=f"{c['carbody']}_{c['truck']}_{c['yaw_secondary']}_{plant.speed * 1000:.0f}mm_per_s")
+    if reduced_order is not None:
+        sys = balanced_truncation(sys, reduced_order)
     sys.pade_orders = tuple(orders)
     sys.dropped_outputs = tuple(dropped)
-    sys.vehicle_states = nx
+    sys.vehicle_states = nx if reduced_order is None else 0
     sys.pade_scale = sigma
     return sys
+
+
+def _band_omega(band_hz, n_freq) -> np.ndarray:
+    lo, hi = (float(b) for b in band_hz)
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise ModelError(f"band_hz = {band_hz!r}: expected (low, high) in Hz with 0 < low < high")
+    if not (isinstance(n_freq, (int, np.integer)) and n_freq >= 2):
+        raise ModelError(f"n_freq = {n_freq!r}: expected an integer >= 2")
+    return 2 * np.pi * np.logspace(math.log10(lo), math.log10(hi), n_freq)
+
+
+def exact_response(plant, omega, outputs, inputs) -> np.ndarray:
+    """Exact-delay response H[i_out, i_in, i_ω] with the state space's inputs (``v_rf`` = s·``y_rf``)."""
+    ins = ["y_rf" if i == "v_rf" else i for i in inputs]
+    H = plant.frequency_response(omega, outputs=outputs, inputs=ins).data
+    for k, i in enumerate(inputs):
+        if i == "v_rf":
+            H[:, k] /= 1j * omega
+    return H
+
+
+def ss_response(sys, omega) -> np.ndarray:
+    """Complex response H[i_out, i_in, i_ω] of a ``control.StateSpace`` (all its inputs and outputs)."""
+    H = np.asarray(sys.frequency_response(omega).complex)
+    return H.reshape(sys.noutputs, sys.ninputs, len(omega))
+
+
+def _worst(H, exact, absolute: bool) -> float:
+    err = np.abs(H - exact)
+    if absolute:
+        return float(np.max(err))
+    mag = np.abs(exact)
+    if not np.all(mag > 0):
+        raise ModelError("the exact response vanishes at a point of the band, so a relative error "
+                         "is undefined there; expected outputs with a nonzero response, or absolute=True")
+    return float(np.max(err / mag))
+
+
+def _carbody_accelerations(plant):
+    return [o for o in ("a_c", "a_c1", "a_c2") if o in plant.outputs]
 
 
 def pade_error(plant, pade_order=None, outputs=None, band_hz=(0.1, 30.0), n_freq=600,
@@ -207,12 +259,112 @@ def pade_error(plant, pade_order=None, outputs=None, band_hz=(0.1, 30.0), n_freq
     max over ``band_hz`` (log-spaced, ``n_freq`` points) and over ``outputs``
     (default: the carbody accelerations) of |G_ss(jω) − G(jω)| / |G(jω)|, input y_rf.
     """
-    if outputs is None:
-        outputs = [o for o in ("a_c", "a_c1", "a_c2") if o in plant.outputs]
+    outputs = _carbody_accelerations(plant) if outputs is None else list(outputs)
     bw = band_hz[1] if bandwidth_hz is None else bandwidth_hz
-    w = 2 * np.pi * np.logspace(np.log10(band_hz[0]), np.log10(band_hz[1]), n_freq)
-    exact = plant.frequency_response(w, outputs=outputs).data[:, 0, :]
+    w = _band_omega(band_hz, n_freq)
     sys = to_statespace(plant, pade_order=pade_order, outputs=outputs, inputs=["y_rf"],
                         bandwidth_hz=bw)
-    approx = np.asarray(sys.frequency_response(w).complex).reshape(len(outputs), len(w))
-    return float(np.max(np.abs(approx - exact) / np.abs(exact)))
+    return _worst(ss_response(sys, w), exact_response(plant, w, outputs, ["y_rf"]), False)
+
+
+@dataclass(frozen=True)
+class ReducedOrder:
+    """The order :func:`reduced_order_for` picked, with the reduced system.
+
+    ``error`` is the worst error of ``system`` against the exact-delay response
+    over ``band_hz`` (relative |ΔG|/|G|, or absolute in each output's unit per
+    input unit when ``absolute``); ``full_error`` the same for the unreduced
+    Padé system; ``error_bound`` the a-priori H∞ bound of system − full system.
+    """
+
+    order: int
+    error: float
+    full_error: float
+    error_bound: float
+    full_order: int
+    tol: float
+    absolute: bool
+    band_hz: tuple
+    system: object
+
+    def to_dict(self) -> dict:
+        return {"order": self.order, "error": self.error, "full_error": self.full_error,
+                "error_bound": self.error_bound, "full_order": self.full_order, "tol": self.tol,
+                "absolute": self.absolute, "band_hz": list(self.band_hz),
+                "outputs": list(self.system.output_labels), "inputs": list(self.system.input_labels),
+                "hankel_singular_values": self.system.hankel_singular_values.tolist()}
+
+
+def reduced_order_for(plant, tol, band_hz=(0.1, 30.0), outputs=None, inputs=None, *,
+                      absolute: bool = False, n_freq: int = 600, pade_order=None,
+                      bandwidth_hz=None, rail_input: str = "y_rf") -> ReducedOrder:
+    """Smallest balanced-truncation order whose response stays within ``tol`` of the exact delays.
+
+    The full state space (``pade_order``, ``bandwidth_hz`` — default the band's
+    upper edge — and ``rail_input`` as in :func:`to_statespace`) is balanced once.
+    The answer is the smallest order k such that every truncation of order
+    k … full meets ``tol``: orders whose a-priori bound 2·Σσ fits in half the
+    room the full system leaves below ``tol`` meet it by the bound; below the
+    smallest of those the orders are tried downwards until one misses (the
+    truncation error is not monotone in the order, so a lower, isolated order that
+    happens to meet ``tol`` is not sought).  The error is the worst
+    over ``band_hz`` (``n_freq`` log-spaced points) and over all channels of
+    |G_k(jω) − G(jω)|, divided by |G(jω)| unless ``absolute`` (then ``tol`` is in
+    each output's unit per input unit).
+
+    Parameters
+    ----------
+    tol : float
+        Error to meet, > 0.
+    outputs, inputs : list of str, optional
+        Default: the carbody accelerations, and the rail input alone.
+
+    Raises
+    ------
+    ModelError
+        If the full Padé system itself misses ``tol`` over the band (raise
+        ``bandwidth_hz`` or ``pade_order``).
+    """
+    if not (tol > 0 and math.isfinite(tol)):
+        raise ModelError(f"tol = {tol!r}: expected a finite error > 0")
+    outputs = _carbody_accelerations(plant) if outputs is None else list(outputs)
+    inputs = [rail_input] if inputs is None else list(inputs)
+    w = _band_omega(band_hz, n_freq)
+    bw = float(band_hz[1]) if bandwidth_hz is None else bandwidth_hz
+    full = to_statespace(plant, pade_order=pade_order, outputs=outputs, inputs=inputs,
+                         bandwidth_hz=bw, rail_input=rail_input)
+    exact = exact_response(plant, w, outputs, inputs)
+    Hfull = ss_response(full, w)
+    full_error = _worst(Hfull, exact, absolute)
+    if full_error > tol:
+        raise ModelError(
+            f"tol = {tol:g}: the unreduced Padé system ({full.nstates} states, bandwidth_hz = {bw:g}) "
+            f"already errs by {full_error:.3g} over band_hz = {tuple(band_hz)}; expected tol >= that "
+            "(raise bandwidth_hz or pade_order)")
+    bal = balanced_realization(full)
+    n_bal, n_unstable = bal.A.shape[0], bal.n_unstable
+
+    def error_of(k):
+        return _worst(ss_response(ct.ss(*truncate(bal, k)), w), exact, absolute)
+
+    # orders whose a-priori bound fits in half the room the full system leaves meet
+    # tol without being tried; start below the smallest of them
+    room = np.abs(Hfull - exact) - (tol if absolute else tol * np.abs(exact))
+    room = -float(np.max(room))
+    order = next(k for k in range(n_unstable, n_bal + 1)
+                 if k == n_bal or error_bound(bal.hsv, n_unstable, k) <= room / 2)
+    best = error_of(order)
+    while best > tol and order < n_bal:            # rounding: step up until it meets
+        order += 1
+        best = error_of(order)
+    if best > tol:
+        raise ModelError(f"tol = {tol:g}: the balanced realisation itself errs by {best:.3g} "
+                         f"(rounding; the original {full_error:.3g}); expected a larger tol")
+    while order > n_unstable:
+        err = error_of(order - 1)
+        if err > tol:
+            break
+        order, best = order - 1, err
+    red = balanced_truncation(full, order, balanced=bal)
+    return ReducedOrder(order, best, full_error, red.error_bound, full.nstates, float(tol),
+                        bool(absolute), tuple(band_hz), red)
