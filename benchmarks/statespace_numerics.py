@@ -48,7 +48,8 @@ def main():
     for carbody in ("lmo", "rpb"):
         for mph in (50, 100, 200):
             row = health_row(plants.build(p, carbody, speed=speed_to_si(f"{mph} mph")))
-            print(f"| {carbody.upper()} {mph} mph | {row[0]} | " + " | ".join(f"{x:.1e}" for x in row[1:]) + " |")
+            cells = " | ".join(f"{x:.1e}" for x in row[1:])
+            print(f"| {carbody.upper()} {mph} mph | {row[0]} | {cells} |")
     print()
     cases = [((0.1, 30.0), "0.1–30 Hz"), ((0.1, 10.0), "0.1–10 Hz")]
     print("| plant | band (Padé at its upper edge) | full order | order for 1e-3 | order for 1e-5 |")

@@ -237,14 +237,16 @@ def ss_response(sys, omega) -> np.ndarray:
     return H.reshape(sys.noutputs, sys.ninputs, len(omega))
 
 
-def _worst(H, exact, absolute: bool) -> float:
+def _worst(H, exact, scale) -> float:
+    """max |H − exact| / scale; ``scale`` 'point' (|exact| per point), 'peak' (each
+    channel's max |exact| over the band) or 'absolute' (1)."""
     err = np.abs(H - exact)
-    if absolute:
+    if scale == "absolute":
         return float(np.max(err))
-    mag = np.abs(exact)
+    mag = np.abs(exact) if scale == "point" else np.abs(exact).max(axis=-1, keepdims=True)
     if not np.all(mag > 0):
-        raise ModelError("the exact response vanishes at a point of the band, so a relative error "
-                         "is undefined there; expected outputs with a nonzero response, or absolute=True")
+        raise ModelError("the exact response vanishes in the band, so a relative error is "
+                         "undefined there; expected outputs with a nonzero response, or absolute=True")
     return float(np.max(err / mag))
 
 
@@ -264,7 +266,7 @@ def pade_error(plant, pade_order=None, outputs=None, band_hz=(0.1, 30.0), n_freq
     w = _band_omega(band_hz, n_freq)
     sys = to_statespace(plant, pade_order=pade_order, outputs=outputs, inputs=["y_rf"],
                         bandwidth_hz=bw)
-    return _worst(ss_response(sys, w), exact_response(plant, w, outputs, ["y_rf"]), False)
+    return _worst(ss_response(sys, w), exact_response(plant, w, outputs, ["y_rf"]), "point")
 
 
 @dataclass(frozen=True)
@@ -272,8 +274,8 @@ class ReducedOrder:
     """The order :func:`reduced_order_for` picked, with the reduced system.
 
     ``error`` is the worst error of ``system`` against the exact-delay response
-    over ``band_hz`` (relative |ΔG|/|G|, or absolute in each output's unit per
-    input unit when ``absolute``); ``full_error`` the same for the unreduced
+    over ``band_hz`` (|ΔG| relative to each channel's peak |G| over the band, or
+    absolute in each output's unit per input unit when ``absolute``); ``full_error`` the same for the unreduced
     Padé system; ``error_bound`` the a-priori H∞ bound of system − full system.
     """
 
@@ -309,8 +311,11 @@ def reduced_order_for(plant, tol, band_hz=(0.1, 30.0), outputs=None, inputs=None
     truncation error is not monotone in the order, so a lower, isolated order that
     happens to meet ``tol`` is not sought).  The error is the worst
     over ``band_hz`` (``n_freq`` log-spaced points) and over all channels of
-    |G_k(jω) − G(jω)|, divided by |G(jω)| unless ``absolute`` (then ``tol`` is in
-    each output's unit per input unit).
+    |G_k(jω) − G(jω)|, divided by the channel's largest |G| over the band unless
+    ``absolute`` (then ``tol`` is in each output's unit per input unit).  (Not by
+    |G(jω)| point by point as :func:`pade_error`: the truncation error is an
+    absolute, H∞ one, and the RPB's responses have in-band notches where it would
+    be unbounded.)
 
     Parameters
     ----------
@@ -335,7 +340,8 @@ def reduced_order_for(plant, tol, band_hz=(0.1, 30.0), outputs=None, inputs=None
                          bandwidth_hz=bw, rail_input=rail_input)
     exact = exact_response(plant, w, outputs, inputs)
     Hfull = ss_response(full, w)
-    full_error = _worst(Hfull, exact, absolute)
+    scale = "absolute" if absolute else "peak"
+    full_error = _worst(Hfull, exact, scale)
     if full_error > tol:
         raise ModelError(
             f"tol = {tol:g}: the unreduced Padé system ({full.nstates} states, bandwidth_hz = {bw:g}) "
@@ -345,12 +351,12 @@ def reduced_order_for(plant, tol, band_hz=(0.1, 30.0), outputs=None, inputs=None
     n_bal, n_unstable = bal.A.shape[0], bal.n_unstable
 
     def error_of(k):
-        return _worst(ss_response(ct.ss(*truncate(bal, k)), w), exact, absolute)
+        return _worst(ss_response(ct.ss(*truncate(bal, k)), w), exact, scale)
 
     # orders whose a-priori bound fits in half the room the full system leaves meet
     # tol without being tried; start below the smallest of them
-    room = np.abs(Hfull - exact) - (tol if absolute else tol * np.abs(exact))
-    room = -float(np.max(room))
+    ref = 1.0 if absolute else np.abs(exact).max(axis=-1, keepdims=True)
+    room = -float(np.max(np.abs(Hfull - exact) - tol * ref))
     order = next(k for k in range(n_unstable, n_bal + 1)
                  if k == n_bal or error_bound(bal.hsv, n_unstable, k) <= room / 2)
     best = error_of(order)

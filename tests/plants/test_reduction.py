@@ -21,32 +21,58 @@ def _grid(n, lo=0.1, hi=30.0):
     return 2 * np.pi * np.logspace(np.log10(lo), np.log10(hi), n)
 
 
-@pytest.mark.parametrize("tol", [1e-3, 1e-5])
-@pytest.mark.parametrize("carbody,mph", [("lmo", 100), ("lmo", 200), ("rpb", 100), ("rpb", 200)])
-def test_reduced_order_meets_its_error_and_bound(baseline, carbody, mph, tol):
-    """The picked order's system is within ``tol`` (relative) of the exact-delay
-    response on a grid four times denser than the one it was picked on (measured
-    ratio ≤ 5, so ≤ tol holds with the tolerances used here), its truncation error
-    against the full Padé system stays below the a-priori 2·Σσ bound (plus
-    BALANCING_ROUNDING), and one order less misses ``tol`` on the helper's grid."""
-    plant = plants.build(baseline, carbody, speed=mph * MPH)
+def _resolved_grid(plant, n, lo=0.1, hi=30.0):
+    """A log grid plus 41 points across each vehicle resonance in the band (ω = Im λ +
+    |Re λ| tan θ): the LMO's hunting mode at 200 mph has ζ = 2.7e-4, far narrower
+    than a log grid's spacing."""
+    w = _grid(n, lo, hi)
+    lam = plant.poles()
+    lam = lam[(lam.imag > w[0]) & (lam.imag < w[-1])]
+    pts = (lam.imag[:, None] + np.abs(lam.real)[:, None] * np.tan(np.linspace(-1.5, 1.5, 41))).ravel()
+    return np.sort(np.concatenate([w, pts[(pts > w[0]) & (pts < w[-1])]]))
+
+
+def _peak_error(H, exact):
+    """max |H − exact| relative to each channel's peak |exact| on the grid."""
+    return np.max(np.abs(H - exact) / np.abs(exact).max(axis=-1, keepdims=True))
+
+
+def _cases():
+    """RPB/LMO × RC/RIW × 50/100/200 mph at 1e-3 and 1e-5.  ``slow``: the RPB at 50 mph
+    (170 states, ~5 s each) and the RIW and 50 mph cases at 1e-5."""
+    for carbody in ("lmo", "rpb"):
+        for truck in ("rc", "riw"):
+            for mph in (50, 100, 200):
+                for tol in (1e-3, 1e-5):
+                    readme_case = truck == "rc" and mph in (100, 200)
+                    slow = (carbody, mph) == ("rpb", 50) or (tol == 1e-5 and not readme_case)
+                    yield pytest.param(carbody, truck, mph, tol, marks=[pytest.mark.slow] if slow else [])
+
+
+@pytest.mark.parametrize("carbody,truck,mph,tol", list(_cases()))
+def test_reduced_order_meets_its_error_and_bound(baseline, riw_baseline, carbody, truck, mph, tol):
+    """The picked order's system is within ``tol`` of the exact-delay response
+    (relative to each channel's peak) on an independent grid: 2–4 times denser than
+    the helper's 600 points and resolving every vehicle resonance (measured never above
+    the helper's own figure); its truncation error against the full Padé system stays
+    below the a-priori 2·Σσ bound (plus BALANCING_ROUNDING); and one order less
+    misses ``tol`` on the helper's grid."""
+    plant = plants.build(baseline if truck == "rc" else riw_baseline, carbody, truck, speed=mph * MPH)
     r = reduced_order_for(plant, tol)
     sys = r.system
     outs = list(sys.output_labels)
     assert outs == [o for o in ("a_c", "a_c1", "a_c2") if o in plant.outputs]
     assert r.order == sys.nstates == sys.order and r.error <= tol and r.full_error <= tol
-    w = _grid(2401)
+    w = _resolved_grid(plant, 1201 if r.order > 100 else 2401)
     H = ss_response(sys, w)
-    exact = exact_response(plant, w, outs, ["y_rf"])
-    assert np.max(np.abs(H - exact) / np.abs(exact)) <= tol
+    assert _peak_error(H, exact_response(plant, w, outs, ["y_rf"])) <= tol
     full = plant.to_statespace(outputs=outs, inputs=["y_rf"])
     Hf = ss_response(full, w)
     assert np.abs(H - Hf).max() <= r.error_bound + BALANCING_ROUNDING * np.abs(Hf).max()
     bal = balanced_realization(full)
     if r.order > bal.n_unstable:
         H1 = ss_response(ct.ss(*truncate(bal, r.order - 1)), _grid(600))
-        ex600 = exact_response(plant, _grid(600), outs, ["y_rf"])
-        assert np.max(np.abs(H1 - ex600) / np.abs(ex600)) > tol
+        assert _peak_error(H1, exact_response(plant, _grid(600), outs, ["y_rf"])) > tol
 
 
 def test_bound_holds_at_every_order_and_slices_are_truncations(baseline):
@@ -90,7 +116,7 @@ def test_hankel_singular_values_match_gramians(baseline):
 def test_marginal_poles_are_kept_exactly(baseline, riw_baseline, case):
     """A pole at 0 is not truncated: the RPB on RIW trucks with K_L = 0 has a double
     pole at 0 (computed ±3e-7j), the ``v_rf`` input adds an integrator.  They stay in
-    the reduced system (|λ| < STABILITY_MARGIN·…), which still meets 1e-3 against the
+    the reduced system (|λ| < 1e-6), which still meets 1e-3 of the peak against the
     exact delays (v_rf: G_y/(jω)); asking for fewer states than they need is an error."""
     if case == "riw_no_gravitational_stiffness":
         plant = plants.build(riw_baseline.replace(K_L=0.0), "rpb", "riw", speed=100 * MPH)
@@ -104,9 +130,9 @@ def test_marginal_poles_are_kept_exactly(baseline, riw_baseline, case):
         f"xu{k + 1}" for k in range(n_marginal)]
     kept = np.linalg.eigvals(sys.A[:n_marginal, :n_marginal])
     assert np.all(np.abs(kept) < 1e-6)
-    w = _grid(1200)
+    w = _resolved_grid(plant, 1200)
     exact = exact_response(plant, w, list(sys.output_labels), [rail_input])
-    assert np.max(np.abs(ss_response(sys, w) - exact) / np.abs(exact)) <= 1e-3
+    assert _peak_error(ss_response(sys, w), exact) <= 1e-3
     with pytest.raises(ModelError, match=rf"reduced_order = {n_marginal - 1}: .* {n_marginal} poles"):
         plant.to_statespace(rail_input=rail_input, reduced_order=n_marginal - 1)
 
