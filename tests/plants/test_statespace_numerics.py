@@ -9,7 +9,6 @@ own eigenvalues, and the vehicle-only LQR.
 import control as ct
 import numpy as np
 import pytest
-import scipy.linalg as sla
 
 import plants
 from conftest import MPH
@@ -88,6 +87,22 @@ def test_vehicle_poles_from_eigvals(systems, carbody, truck, mph):
     ev = np.linalg.eigvals(sys.A)
     for lam in plant.poles():
         assert np.min(np.abs(ev - lam)) < 1e-9 * max(1.0, abs(lam))
+
+
+@pytest.mark.parametrize("mph", SPEEDS_MPH)
+@pytest.mark.parametrize("carbody,truck", CONFIGS)
+def test_full_system_matches_exact_delays(systems, carbody, truck, mph):
+    """Every output and input of the scaled realisation against the exact-delay
+    response over 0.1–30 Hz, relative to each channel's peak: < 1e-6 as before the
+    scaling (measured 1e-12 … 4e-7, the Padé error of the default orders)."""
+    plant, sys = systems[carbody, truck, mph]
+    w = 2 * np.pi * np.logspace(-1, np.log10(30), 300)
+    outs, ins = list(sys.output_labels), list(sys.input_labels)
+    exact = plant.frequency_response(w, outputs=outs, inputs=ins).data
+    H = np.asarray(sys.frequency_response(w).complex).reshape(exact.shape)
+    peak = np.abs(exact).max(axis=2, keepdims=True)
+    live = peak[..., 0] > 1e-9 * peak.max()          # channels that are not identically 0
+    assert np.max((np.abs(H - exact) / (peak + 1e-300))[live]) < 1e-6
 
 
 @pytest.mark.parametrize("rail_input", ["y_rf", "v_rf"])
