@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from numbers import Real
 
+import numpy as np
 import pint
 
 from .errors import ParameterError
@@ -22,6 +23,13 @@ MPH = 0.44704  # m/s per mph, exact
 FT = 0.3048  # m per ft, exact
 INCH = 0.0254  # m per inch, exact
 G_ACCEL = 9.80665  # m/s^2, standard gravity (ISO 80000-3)
+
+
+def show(value) -> str:
+    """``repr`` of a value for an error message, numpy scalars shown as plain numbers."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    return repr(value)
 
 
 def to_si(value, si_unit: str, name: str) -> float:
@@ -49,7 +57,7 @@ def to_si(value, si_unit: str, name: str) -> float:
             q = value
         else:
             raise ParameterError(
-                f"{name}: expected a number (SI, {si_unit}) or a quantity with units, got {value!r}"
+                f"{name}: expected a number (SI, {si_unit or 'dimensionless'}) or a quantity with units, got {show(value)}"
             )
         if not isinstance(q, pint.Quantity):  # a bare number written as a string
             q = Q_(float(q), "")
@@ -61,10 +69,57 @@ def to_si(value, si_unit: str, name: str) -> float:
             )
         out = float(q.to(target).magnitude)
     if not math.isfinite(out):
-        raise ParameterError(f"{name}: value {value!r} is not finite")
+        raise ParameterError(f"{name} = {show(value)}: must be finite")
     return out
 
 
-def speed_to_si(speed) -> float:
-    """Forward speed in m/s from a number (m/s), a pint quantity or a string ('100 mph')."""
-    return to_si(speed, "m/s", "speed")
+def speed_to_si(speed, name: str = "speed") -> float:
+    """Forward speed in m/s from a number (m/s), a pint quantity or a string ('100 mph').
+
+    The speed must be finite and > 0 (the creep forces go as 1/V); anything else raises
+    :class:`ParameterError` naming ``name``.
+    """
+    v = to_si(speed, "m/s", name)
+    if not v > 0:
+        raise ParameterError(f"{name} = {show(speed)}: must be > 0 m/s (the creep forces go as 1/V)")
+    return v
+
+
+def speeds_to_si(speeds, name: str = "speeds") -> np.ndarray:
+    """Forward speeds in m/s as a 1-D float array.
+
+    ``speeds`` is one speed or a sequence (list, tuple, array) mixing numbers (m/s),
+    pint quantities and strings ('100 mph'), or a pint array quantity.  Every speed
+    must be finite and > 0; an empty or nested sequence, a wrong dimension, or a bad
+    element raises :class:`ParameterError` naming ``name[i]`` and the value.
+    """
+    if isinstance(speeds, pint.Quantity) and np.ndim(speeds.magnitude) > 0:
+        if speeds.dimensionality != Q_(1, "m/s").dimensionality:
+            raise ParameterError(f"{name}: {speeds!r} has dimension {speeds.dimensionality}, "
+                                 "expected a speed (e.g. m/s or mph)")
+        speeds = list(np.asarray(speeds.to("m/s").magnitude, dtype=float).ravel()) \
+            if np.ndim(speeds.magnitude) == 1 else speeds.to("m/s").magnitude
+    if isinstance(speeds, (str, bytes, pint.Quantity)) or (
+            not isinstance(speeds, (list, tuple, np.ndarray)) and np.ndim(speeds) == 0):
+        return np.array([speed_to_si(speeds, name)])
+    if isinstance(speeds, np.ndarray) and speeds.dtype.kind in "iuf":
+        arr = speeds.astype(float)
+        if arr.ndim != 1:
+            raise ParameterError(f"{name}: expected a 1-D list of speeds, got an array of shape {arr.shape}")
+        bad = np.flatnonzero(~(np.isfinite(arr) & (arr > 0)))
+        if bad.size:
+            i = int(bad[0])
+            raise ParameterError(f"{name}[{i}] = {show(arr[i])}: every speed must be finite and > 0 m/s")
+    else:
+        try:
+            items = list(speeds)
+        except TypeError:
+            raise ParameterError(f"{name}: expected a speed or a list of speeds, got {speeds!r}") from None
+        arr = np.empty(len(items))
+        for i, v in enumerate(items):
+            if isinstance(v, (list, tuple, np.ndarray)):
+                raise ParameterError(f"{name}[{i}] = {v!r}: expected one speed, got a sequence")
+            arr[i] = speed_to_si(v, f"{name}[{i}]")
+    if arr.size == 0:
+        raise ParameterError(f"{name}: expected at least one speed, got none")
+    return arr
