@@ -3,7 +3,7 @@ python-control systems (Jeffcoat, *Lateral Dynamics and Control of Rail Vehicles
 from .assembly import CARBODIES, TRUCKS, YAW_SECONDARIES, assemble
 from .build import build
 from .control_law import GAIN_NAMES, GAIN_UNITS
-from .errors import ModelError, ParameterError, SignalError
+from .errors import ModelError, ParameterError, PlausibilityWarning, SignalError
 from .loading import params_from_mapping, params_from_toml
 from .model import Output, SecondOrderModel
 from .params import VehicleParams
@@ -12,7 +12,7 @@ from .presets import PRESETS, thesis_baseline, thesis_example_vehicle, thesis_ri
 
 __all__ = [
     "CARBODIES", "TRUCKS", "YAW_SECONDARIES", "GAIN_NAMES", "GAIN_UNITS",
-    "ModelError", "ParameterError", "SignalError",
+    "ModelError", "ParameterError", "PlausibilityWarning", "SignalError",
     "Output", "SecondOrderModel", "VehicleParams", "FrequencyResponse", "Plant", "PRESETS",
     "assemble", "build", "params_from_mapping", "params_from_toml",
     "thesis_baseline", "thesis_example_vehicle", "thesis_riw_baseline",

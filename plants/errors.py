@@ -19,3 +19,7 @@ class SignalError(KeyError, ValueError):
 
     def __str__(self):  # KeyError quotes its message; keep it readable
         return str(self.args[0]) if self.args else ""
+
+
+class PlausibilityWarning(UserWarning):
+    """A value is orders of magnitude outside rail practice (a likely unit slip); not an error."""

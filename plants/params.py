@@ -23,7 +23,9 @@ _RULES = {
 class VehicleParams:
     """Parameters of a two-truck vehicle, in SI units (thesis Table 3-5).
 
-    Each field is named after its thesis symbol.  Yaw stiffness and damping are
+    Each field is named after its thesis symbol.  Values must be finite and obey their
+    sign rule (errors); values orders of magnitude outside rail practice draw a
+    :class:`plants.PlausibilityWarning` (see :mod:`plants.plausibility`).  Yaw stiffness and damping are
     per radian.  ``m_c`` is **half** the carbody mass (the LMO carbody mass; the
     RPB carbody has mass ``2*m_c``), and ``K_b, B_b, K_c, B_c`` are per truck.
     Build from the thesis's units with :mod:`plants.presets` or
@@ -76,6 +78,8 @@ class VehicleParams:
                     f"{fld.name} = {value!r} {fld.metadata['unit']}: {text} ({fld.metadata['doc']})"
                 )
             object.__setattr__(self, fld.name, value)
+        from .plausibility import warn_implausible
+        warn_implausible(self)
 
     # -- convenience ----------------------------------------------------------------
     def replace(self, **changes) -> "VehicleParams":

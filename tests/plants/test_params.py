@@ -1,9 +1,12 @@
 """VehicleParams: presets in thesis units, derived constants, validation messages."""
+import dataclasses
 import math
+import warnings
 
 import pytest
 
-from plants import ParameterError, VehicleParams
+import plants
+from plants import ParameterError, PlausibilityWarning, VehicleParams
 from conftest import FT, INCH, MPH
 
 SLUG = 14.593902937206364  # kg, = 1 lbf·s²/ft
@@ -48,9 +51,9 @@ def test_derived_constants(baseline, riw_baseline):
 def test_replace_and_frozen(baseline):
     other = baseline.replace(K_b=0.0)
     assert other.K_b == 0.0 and baseline.K_b > 0
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError, match="cannot assign to field 'K_b'"):
         baseline.K_b = 1.0
-    with pytest.raises(ParameterError, match="K_bb"):
+    with pytest.raises(ParameterError, match=r"unknown parameter\(s\) \['K_bb'\]; valid names are"):
         baseline.replace(K_bb=1.0)
 
 
@@ -75,5 +78,39 @@ def test_validation_names_field_value_and_rule(baseline, name, value, rule):
 
 
 def test_non_number_rejected(baseline):
-    with pytest.raises(ParameterError, match="m_b"):
+    with pytest.raises(ParameterError, match=r"m_b: expected a real number in kg, got 'heavy'"):
         VehicleParams(**{**baseline.to_dict(), "m_b": "heavy"})
+
+
+def test_thesis_vehicles_are_plausible():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PlausibilityWarning)
+        plants.thesis_baseline(), plants.thesis_riw_baseline(), plants.thesis_example_vehicle()
+
+
+# Table 3-5 in SI, typed here (1 slug·in²/s² = SLUG·INCH² N·m): the plausible range of a
+# field is this value ÷/× 1000 (README, Errors and limits).
+K_B_SI = 4.196e8 * SLUG * INCH**2
+M_C_SI = 1300 * SLUG
+
+
+@pytest.mark.parametrize("name,value,lo,hi,unit", [
+    ("K_b", 1e300, K_B_SI / 1e3, K_B_SI * 1e3, "N*m"),
+    ("K_b", K_B_SI * 1.01e3, K_B_SI / 1e3, K_B_SI * 1e3, "N*m"),
+    ("m_c", M_C_SI / 1.01e3, M_C_SI / 1e3, M_C_SI * 1e3, "kg"),
+    ("alpha", 30.0, 0.025e-3, 25.0, "dimensionless"),
+])
+def test_implausible_values_warn_with_the_range(baseline, name, value, lo, hi, unit):
+    with pytest.warns(PlausibilityWarning) as rec:
+        p = baseline.replace(**{name: value})
+    assert getattr(p, name) == value                            # a warning, not an error
+    msg = str(rec[0].message)
+    assert msg.startswith(f"{name} = {value:.4g} {unit} is outside rail practice")
+    assert f"({lo:.3g} … {hi:.3g} {unit}" in msg
+
+
+@pytest.mark.parametrize("name,factor", [("K_b", 0.0), ("K_b", 999.0), ("K_b", 1 / 999), ("m_c", 500.0)])
+def test_values_inside_the_range_or_zero_do_not_warn(baseline, name, factor):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PlausibilityWarning)
+        baseline.replace(**{name: getattr(baseline, name) * factor})
