@@ -17,7 +17,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .errors import ModelError
+from .errors import ModelError, ParameterError
+from .units import to_si
 
 GAIN_NAMES = tuple(f"D{i}" for i in range(1, 19))
 
@@ -48,9 +49,11 @@ def gain_vector(gains) -> np.ndarray:
     """The 18 gains D1…D18 (SI) as an array.
 
     ``gains`` may be ``None`` (no control), a mapping ``{"D1": value, ...}``
-    (absent gains are zero), an object with ``to_dict()`` returning such a
-    mapping, or a sequence of 18 numbers.  Unknown names and non-finite values
-    raise :class:`ModelError`.
+    (absent gains are zero; a value is a number in SI, a pint quantity or a string with
+    its unit, e.g. ``"1e6 N"``), an object with ``to_dict()`` returning such a mapping,
+    or a sequence of 18 numbers.  Unknown names raise :class:`ModelError`; values that
+    are not numbers, of the wrong dimension or not finite raise :class:`ModelError`
+    naming the gain.
     """
     if gains is None:
         return np.zeros(18)
@@ -60,9 +63,15 @@ def gain_vector(gains) -> np.ndarray:
         unknown = sorted(set(gains) - set(GAIN_NAMES))
         if unknown:
             raise ModelError(f"gains: unknown gain name(s) {unknown}; valid names are D1…D18")
-        vec = np.array([float(gains.get(n, 0.0)) for n in GAIN_NAMES])
-    elif isinstance(gains, Sequence) or isinstance(gains, np.ndarray):
-        vec = np.asarray(gains, dtype=float).ravel()
+        try:
+            vec = np.array([to_si(gains.get(n, 0.0), GAIN_UNITS[n], f"gains.{n}") for n in GAIN_NAMES])
+        except ParameterError as exc:
+            raise ModelError(str(exc)) from None
+    elif (isinstance(gains, Sequence) and not isinstance(gains, (str, bytes))) or isinstance(gains, np.ndarray):
+        try:
+            vec = np.asarray(gains, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise ModelError(f"gains: expected 18 numbers D1…D18 (SI), got {gains!r}") from None
         if vec.size != 18:
             raise ModelError(f"gains: expected 18 values D1…D18, got {vec.size}")
     else:

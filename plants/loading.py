@@ -41,14 +41,31 @@ def params_from_mapping(data: Mapping, *, base: VehicleParams | None = None,
     return base.replace(**values)
 
 
+def read_utf8(path: str | Path, error=ParameterError, what: str = "file") -> str:
+    """The text of ``path`` (UTF-8); a missing, unreadable or non-UTF-8 file raises
+    ``error`` (a ValueError subclass) naming the file, in one line."""
+    path = Path(path)
+    if not path.exists():
+        raise error(f"{path}: no such {what}")
+    if path.is_dir():
+        raise error(f"{path}: is a directory, expected a {what}")
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise error(f"{path}: cannot read the {what} ({exc.strerror})") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise error(f"{path}:{line}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start}); "
+                    f"save the {what} as UTF-8") from None
+
+
 def params_from_toml(path: str | Path, table: str | None = "vehicle") -> VehicleParams:
     """Read parameters from the TOML file ``path`` (table ``table``; ``None`` = top level)."""
     path = Path(path)
     try:
-        with path.open("rb") as fh:
-            doc = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ParameterError(f"{path}: no such file") from None
+        doc = tomllib.loads(read_utf8(path, ParameterError, "file"))
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{path}: not valid TOML ({exc})") from None
     if table is not None:

@@ -99,8 +99,28 @@ class SecondOrderModel:
             raise ModelError("internal: a massless node has inertia")
         sv = np.linalg.svd(Mi, compute_uv=False)
         if sv[-1] <= 1e-10 * sv[0]:
+            self._blame_inertias(inertial)
             raise ModelError(
                 "the mass matrix M (after acceleration-feedback gains D5, D6, D11, D12, D15, D18) "
                 f"is singular: singular values {sv[0]:.4g} … {sv[-1]:.4g}; the closed loop has "
                 "no well-defined dynamics — reduce the acceleration gains"
             )
+
+    def _blame_inertias(self, inertial):
+        """Raise if the vehicle's own inertias (M without the controller's acceleration
+        gains) already make M singular: then a mass or inertia is the cause, not a gain."""
+        M0 = self.M + self.G @ self.U[2] if self.U else self.M
+        M0 = M0[np.ix_(inertial, inertial)]
+        sv = np.linalg.svd(M0, compute_uv=False)
+        if sv[-1] > 1e-10 * sv[0]:
+            return
+        p = self.params
+        source = {"y_c": "m_c", "phi_c": "I_c", "y_b": "m_b", "phi_b": "I_b"}
+        names = [source[d.rstrip("12")] for d, ok in zip(self.dofs, inertial) if ok]
+        diag = np.diag(M0)
+        lo, hi = names[int(np.argmin(diag))], names[int(np.argmax(diag))]
+        units = {"m_c": "kg", "m_b": "kg", "I_c": "kg*m**2", "I_b": "kg*m**2"}
+        raise ModelError(
+            f"the mass matrix M is singular (singular values {sv[0]:.4g} … {sv[-1]:.4g}) because the "
+            f"vehicle's inertias differ by more than 1e10: {lo} = {getattr(p, lo):.4g} {units[lo]} "
+            f"against {hi} = {getattr(p, hi):.4g} {units[hi]}; check {lo} and its unit")

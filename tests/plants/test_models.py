@@ -1,4 +1,6 @@
 """Equations of motion against the thesis's closed forms and limits."""
+import re
+
 import numpy as np
 import pytest
 
@@ -70,6 +72,7 @@ def test_rpb_matrices_match_figure_3_11(baseline):
     assert A[i["omega_b1"], i["omega_b1"]] == pytest.approx(-p.B_b / p.I_b - g9)
 
 
+@pytest.mark.filterwarnings("ignore::plants.PlausibilityWarning")     # L → ∞ on purpose
 @pytest.mark.parametrize("truck", ["rc", "riw"])
 def test_rpb_reduces_to_lmo_for_long_dumbbell_carbody(baseline, riw_baseline, truck):
     """L → ∞ with I_c = 2 m_c L² (Eqs. 3.3.4–3.3.5): RPB poles → LMO poles, each twice.
@@ -118,6 +121,7 @@ def test_riw_without_yaw_secondary_front_and_rear_alike(riw_baseline):
     assert rms_ratio(plants.thesis_baseline(), "rc") > 1.2
 
 
+@pytest.mark.filterwarnings("ignore::plants.PlausibilityWarning")     # B_b ≫ practice on purpose
 def test_rpb_series_supported_and_consistent(example_vehicle):
     """RPB with K-B-series yaw (beyond the thesis): with a stiff damper the series link
     acts as the spring alone, so poles approach those of K-B-parallel with B_b = 0."""
@@ -151,18 +155,45 @@ def test_general_gains_change_m_c_k(baseline):
 
 def test_singular_mass_matrix_is_a_clear_error(baseline):
     # F_bc = -D15 ÿ_cb with D15 = m_c cancels the carbody inertia: M row y_c → 0
-    with pytest.raises(ModelError, match="singular"):
+    with pytest.raises(ModelError, match=r"M \(after acceleration-feedback gains .*D15.*\) is singular"
+                                         r".*reduce the acceleration gains"):
         plants.assemble(baseline, "lmo", gains={"D15": baseline.m_c})
 
 
+@pytest.mark.filterwarnings("ignore::plants.PlausibilityWarning")
+@pytest.mark.parametrize("carbody", ["lmo", "rpb"])
+@pytest.mark.parametrize("name,value,unit", [("m_c", 1e-20, "kg"), ("I_b", 1e-12, "kg*m**2")])
+def test_singular_mass_matrix_from_a_tiny_inertia_blames_the_inertia(baseline, carbody, name, value, unit):
+    """No controller at all: the cause is the parameter, and the message must say so
+    (not blame acceleration gains that are not there)."""
+    with pytest.raises(ModelError) as exc:
+        plants.assemble(baseline.replace(**{name: value}), carbody)
+    msg = str(exc.value)
+    assert f"{name} = {value:.4g} {unit}" in msg and f"check {name} and its unit" in msg
+    assert "acceleration" not in msg
+
+
 @pytest.mark.parametrize("kwargs,match", [
-    (dict(carbody="lmb"), "carbody"), (dict(truck="iw"), "truck"),
-    (dict(yaw_secondary="serial"), "yaw_secondary"), (dict(gains={"D19": 1.0}), "D19"),
-    (dict(gains=[1.0] * 5), "18"), (dict(gains={"D1": float("nan")}), "D1"),
+    (dict(carbody="lmb"), r"carbody='lmb': expected one of \['lmo', 'rpb'\]"),
+    (dict(truck="iw"), r"truck='iw': expected one of \['rc', 'riw'\]"),
+    (dict(yaw_secondary="serial"), r"yaw_secondary='serial': expected one of"),
+    (dict(gains={"D19": 1.0}), r"unknown gain name\(s\) \['D19'\]; valid names are D1…D18"),
+    (dict(gains=[1.0] * 5), r"gains: expected 18 values D1…D18, got 5"),
+    (dict(gains={"D1": float("nan")}), r"gains.D1 = nan: must be finite"),
+    (dict(gains={"D1": "3 m"}), r"gains.D1: '3 m' has dimension \[length\]"),
+    (dict(gains="D1"), r"gains: expected a mapping of D1…D18, got str"),
 ])
 def test_bad_model_options(baseline, kwargs, match):
     with pytest.raises(ModelError, match=match):
         plants.build(baseline, speed=10.0, **kwargs)
+
+
+def test_gain_values_with_units(baseline):
+    """Gains may carry their unit: D1 in N (torque per lateral displacement), D3 in N·s."""
+    a = plants.assemble(baseline, gains={"D1": "1 kN", "D3": "2e3 N*s"})
+    b = plants.assemble(baseline, gains={"D1": 1000.0, "D3": 2000.0})
+    np.testing.assert_array_equal(a.K, b.K)
+    np.testing.assert_array_equal(a.C0, b.C0)
 
 
 def test_series_needs_a_damper(baseline):
@@ -170,9 +201,13 @@ def test_series_needs_a_damper(baseline):
         plants.build(baseline, yaw_secondary="series", speed=10.0)
 
 
-@pytest.mark.parametrize("speed", [0.0, -3.0, float("nan"), "-5 mph", "3 kg"])
-def test_speed_must_be_positive(baseline, speed):
-    with pytest.raises((ModelError, plants.ParameterError), match="speed"):
+@pytest.mark.parametrize("speed,match", [
+    (0.0, "speed = 0.0: must be > 0 m/s"), (-3.0, "speed = -3.0: must be > 0 m/s"),
+    (float("nan"), "speed = nan: must be finite"), ("-5 mph", "speed = '-5 mph': must be > 0 m/s"),
+    ("3 kg", "speed: '3 kg' has dimension [mass]"),
+])
+def test_speed_must_be_positive(baseline, speed, match):
+    with pytest.raises(plants.ParameterError, match=re.escape(match)):
         plants.build(baseline, speed=speed)
 
 
