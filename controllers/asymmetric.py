@@ -3,10 +3,13 @@ from __future__ import annotations
 
 import math
 import warnings
+from numbers import Real
 
 from plants import ModelError
+from plants.units import to_si
 
 from .gains import GeneralGains
+from .steering import check_params
 
 
 def passive_asymmetric(params, sigma_k: float, sigma_b: float, *, l_k=None, l_b=None,
@@ -27,24 +30,29 @@ def passive_asymmetric(params, sigma_k: float, sigma_b: float, *, l_k=None, l_b=
     -------
     (VehicleParams, GeneralGains)
     """
+    check_params(params, "passive_asymmetric")
     for name, val in (("sigma_k", sigma_k), ("sigma_b", sigma_b)):
-        if not isinstance(val, (int, float)) or not math.isfinite(val):
-            raise ModelError(f"{name} = {val!r}: expected a finite number")
+        if isinstance(val, bool) or not isinstance(val, Real) or not math.isfinite(val):
+            raise ModelError(f"{name} = {val!r}: expected a finite number (dimensionless)")
         if val < 0:
             raise ModelError(f"{name} = {val!r}: must be >= 0 (a negative spring or damper "
                              "rate is not realisable passively, Eqs. 8.1.1-8.1.2)")
+    sigma_k, sigma_b = float(sigma_k), float(sigma_b)
     kh = params.k * params.h
-    l_k = kh if l_k is None else float(l_k)
-    l_b = kh if l_b is None else float(l_b)
+    l_k = kh if l_k is None else to_si(l_k, "m", "l_k")
+    l_b = kh if l_b is None else to_si(l_b, "m", "l_b")
     for name, val in (("l_k", l_k), ("l_b", l_b)):
         if not val > 0:
             raise ModelError(f"{name} = {val!r} m: must be > 0")
         if val > kh * (1 + 1e-9):
             warnings.warn(f"{name} = {val:.4g} m exceeds the truck half-wheelbase kh = {kh:.4g} m "
                           "(§8.1: unlikely to be realisable)", stacklevel=2)
-    K_0 = params.K_c / (1 + sigma_k) if K_0 is None else float(K_0)
-    B_0 = params.B_c / (1 + sigma_b) if B_0 is None else float(B_0)
-    K_b0 = params.K_b - params.K_c * l_k**2 if K_b0 is None else float(K_b0)
+    K_0 = params.K_c / (1 + sigma_k) if K_0 is None else to_si(K_0, "N/m", "K_0")
+    B_0 = params.B_c / (1 + sigma_b) if B_0 is None else to_si(B_0, "N*s/m", "B_0")
+    K_b0 = params.K_b - params.K_c * l_k**2 if K_b0 is None else to_si(K_b0, "N*m", "K_b0")
+    for name, val, unit in (("K_0", K_0, "N/m"), ("B_0", B_0, "N*s/m")):
+        if val < 0:
+            raise ModelError(f"{name} = {val:.4g} {unit}: must be >= 0 (a passive spring or damper)")
     if K_b0 < 0:
         raise ModelError(f"K_b0 = {K_b0:.4g} N*m: must be >= 0 (torsional spring)")
     new = params.replace(K_c=K_0 * (1 + sigma_k), B_c=B_0 * (1 + sigma_b),

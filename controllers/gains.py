@@ -15,9 +15,10 @@ class GeneralGains(Mapping):
     """
 
     def __init__(self, gains=None, *, origin: str = "general", **named):
-        merged = dict(gains.to_dict() if isinstance(gains, GeneralGains) else (gains or {}))
-        merged.update(named)
-        self._vec = gain_vector(merged)
+        vec = gain_vector(gains)                 # None, a mapping, GeneralGains or 18 numbers
+        if named:
+            vec = gain_vector({**dict(zip(GAIN_NAMES, vec)), **named})
+        self._vec = vec
         self.origin = origin
 
     def __getitem__(self, key):

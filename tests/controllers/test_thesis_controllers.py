@@ -43,21 +43,59 @@ def test_passive_asymmetric_by_hand(example_vehicle):
 
 
 def test_passive_asymmetric_errors(example_vehicle):
-    with pytest.raises(plants.ModelError, match="sigma_k"):
+    with pytest.raises(plants.ModelError, match=r"sigma_k = -0.1: must be >= 0"):
         controllers.passive_asymmetric(example_vehicle, -0.1, 0.5)
-    with pytest.raises(plants.ModelError, match="sigma_b"):
+    with pytest.raises(plants.ModelError, match=r"sigma_b = -1.0: must be >= 0"):
         controllers.passive_asymmetric(example_vehicle, 0.5, -1.0)
-    with pytest.warns(UserWarning, match="l_k"):
+    with pytest.raises(plants.ModelError, match=r"sigma_k = True: expected a finite number"):
+        controllers.passive_asymmetric(example_vehicle, True, 0.5)
+    with pytest.raises(plants.ParameterError, match=r"l_k: cannot read 'abc' as a quantity"):
+        controllers.passive_asymmetric(example_vehicle, 0.5, 0.5, l_k="abc")
+    with pytest.raises(plants.ModelError, match=r"passive_asymmetric: params: expected plants.VehicleParams"):
+        controllers.passive_asymmetric({"K_c": 1.0}, 0.5, 0.5)
+    with pytest.warns(UserWarning, match=r"l_k = 2 m exceeds the truck half-wheelbase"):
         controllers.passive_asymmetric(example_vehicle, 0.5, 0.5, l_k=2.0, K_b0=0.0)
+
+
+def test_passive_asymmetric_lever_arms_with_units(example_vehicle):
+    """l_k = 40 in is 1.016 m: the same gains as the number in m (D1 = K_0 l_k (1 − σ_k))."""
+    a = controllers.passive_asymmetric(example_vehicle, 0.25, 0.5, l_k="40 inch", l_b="1 m")[1]
+    b = controllers.passive_asymmetric(example_vehicle, 0.25, 0.5, l_k=1.016, l_b=1.0)[1]
+    assert a == b and a["D1"] == pytest.approx(example_vehicle.K_c / 1.25 * 1.016 * 0.75, rel=1e-12)
+
+
+@pytest.mark.parametrize("eps,match", [
+    ("110", r"eps = '110': expected three numbers \(ε1, ε2, ε3\)"),
+    ((1.0, 1.0), r"eps = \(1.0, 1.0\): expected three numbers"),
+    ((1.0, True, 0.0), r"eps\[1\] = True: expected a finite number \(ε2\)"),
+    ((1.0, float("nan"), 0.0), r"eps\[1\] = nan: expected a finite number \(ε2\)"),
+    (("1", 0, 0), r"eps\[0\] = '1': expected a finite number \(ε1\)"),
+])
+def test_relative_steering_refuses_what_is_not_three_numbers(baseline, eps, match):
+    with pytest.raises(plants.ModelError, match=match):
+        controllers.relative_steering(baseline, eps)
+
+
+def test_relative_steering_needs_vehicle_params(baseline):
+    with pytest.raises(plants.ModelError, match=r"relative_steering: params: expected plants.VehicleParams.*got dict"):
+        controllers.relative_steering(baseline.to_dict(), (1, 0, 0))
 
 
 def test_general_gains_mapping(baseline):
     g = controllers.GeneralGains(D1=1.0, D18=2.0)
     assert len(g) == 18 and g["D18"] == 2.0 and g.nonzero() == {"D1": 1.0, "D18": 2.0}
-    with pytest.raises(plants.ModelError, match="D19"):
+    with pytest.raises(plants.ModelError, match=r"unknown gain name\(s\) \['D19'\]"):
         controllers.GeneralGains(D19=1.0)
     plant = plants.build(baseline, speed=40.0, gains=g)        # accepted by the builder
     assert plant.config["gains"] == {"D1": 1.0, "D18": 2.0}
+    # values with units (D1 in N, D15 in kg) and a plain list of 18
+    u = controllers.GeneralGains({"D1": "2 kN", "D15": "3 lb"})
+    assert u["D1"] == 2000.0 and u["D15"] == pytest.approx(3 * 0.45359237, rel=1e-12)
+    assert controllers.GeneralGains([0.0] * 6 + [5.0] + [0.0] * 11)["D7"] == 5.0
+    with pytest.raises(plants.ModelError, match=r"gains: expected 18 values D1…D18, got 3"):
+        controllers.GeneralGains([1, 2, 3])
+    with pytest.raises(plants.ModelError, match=r"gains.D1: cannot read 'abc' as a quantity"):
+        controllers.GeneralGains({"D1": "abc"})
 
 
 # -- python-control closure -------------------------------------------------------------
