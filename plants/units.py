@@ -108,8 +108,7 @@ def speeds_to_si(speeds, name: str = "speeds") -> np.ndarray:
             raise ParameterError(f"{name}: expected a 1-D list of speeds, got an array of shape {arr.shape}")
         bad = np.flatnonzero(~(np.isfinite(arr) & (arr > 0)))
         if bad.size:
-            i = int(bad[0])
-            raise ParameterError(f"{name}[{i}] = {show(arr[i])}: every speed must be finite and > 0 m/s")
+            speed_to_si(arr[int(bad[0])], f"{name}[{int(bad[0])}]")      # raises, with the same words
     else:
         try:
             items = list(speeds)

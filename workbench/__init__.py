@@ -9,8 +9,8 @@ from .maps import StabilityMap, stability_map
 from .margins import LoopMargins, broken_loop, loop_margins
 from .modes import Mode, modes
 from .power import ControlPower, control_power
-from .ride import (AccelerationPSD, RideGoal, RideIndices, acceleration_psd, load_ride_goal,
-                   rail_psd, ride_indices)
+from .ride import AccelerationPSD, RideIndices, acceleration_psd, rail_psd, ride_indices
+from .ride_goals import RideGoal, load_ride_goal
 from .rootlocus import RootLocus, root_locus, siso_loop, track_branches
 from .stability import CriticalSpeeds, critical_speeds, least_damped, spectral_abscissa
 from .summary import DesignSummary, design_summary

@@ -5,6 +5,7 @@ from collections.abc import Mapping
 
 import plants
 from plants import ModelError, SecondOrderModel
+from plants.control_law import GAIN_NAMES, gain_vector
 
 _KEYS = ("params", "carbody", "truck", "yaw_secondary", "gains")
 _SWEEP_KEYS = ("eps",)
@@ -16,7 +17,9 @@ def as_model(family) -> SecondOrderModel:
     ``family`` is a :class:`plants.SecondOrderModel`, a :class:`plants.Plant`
     (its speed is ignored) or a mapping with ``params`` and optionally
     ``carbody``, ``truck``, ``yaw_secondary`` and ``gains`` (as for
-    :func:`plants.build`), or ``eps`` = (ε1, ε2, ε3) for relative steering.  Unknown keys are errors.
+    :func:`plants.build`), and ``eps`` = (ε1, ε2, ε3): relative-steering gains
+    (Eqs. 7.1.4–7.1.6) *added to* ``gains`` (so a family with, say, D7/D8 keeps them
+    when ε is swept).  Unknown keys are errors.
     """
     if isinstance(family, SecondOrderModel):
         return family
@@ -31,10 +34,10 @@ def as_model(family) -> SecondOrderModel:
             raise ModelError("family: missing key 'params'")
         fam = dict(family)
         if "eps" in fam:
-            if fam.get("gains") is not None:
-                raise ModelError("family: give either 'eps' (relative steering) or 'gains', not both")
             from controllers import relative_steering
-            fam["gains"] = relative_steering(fam["params"], fam.pop("eps"))
+            steer = relative_steering(fam["params"], fam.pop("eps"))
+            base = fam.get("gains")
+            fam["gains"] = steer if base is None else dict(zip(GAIN_NAMES, steer.vector + gain_vector(base)))
         return plants.assemble(**fam)
     raise ModelError(f"family: expected a mapping of plants.build arguments, a Plant or a "
                      f"SecondOrderModel, got {type(family).__name__}")

@@ -10,8 +10,9 @@ from scipy.ndimage import binary_dilation
 from plants import ModelError
 from plants.realization import system_matrix
 
+from . import guards
+from .guards import UNSTABLE_TOL
 from .progress import Progress
-from .stability import UNSTABLE_TOL
 from .sweep import stack_models
 
 
@@ -35,15 +36,24 @@ class StabilityMap:
     param2: str | None = None
     values2: np.ndarray | None = None
 
+    @property
+    def columns(self) -> np.ndarray:
+        """The column axis: ``speeds`` (m/s), or ``values2`` of a two-parameter map."""
+        return self.speeds if self.values2 is None else self.values2
+
+    def boundaries(self, i: int) -> list[tuple[float, float, str]]:
+        """Cells along the column axis (ascending) where stability changes for values[i]:
+        (column below, column above, 'loses'|'regains' as the column value rises)."""
+        s, c = self.stable[i], self.columns
+        return [(float(c[j]), float(c[j + 1]), "loses" if s[j] else "regains")
+                for j in np.flatnonzero(s[1:] != s[:-1])]
+
     def boundary_speeds(self, i: int) -> list[tuple[float, float, str]]:
         """Cells along speed where stability changes for values[i]:
-        (speed below, speed above, 'loses'|'regains')."""
-        s = self.stable[i]
-        out = []
-        for j in np.flatnonzero(s[1:] != s[:-1]):
-            out.append((float(self.speeds[j]), float(self.speeds[j + 1]),
-                        "loses" if s[j] else "regains"))
-        return out
+        (speed below, speed above, 'loses'|'regains' as speed rises)."""
+        if self.values2 is not None:
+            raise ModelError("boundary_speeds: a two-parameter map has one speed; use boundaries(i)")
+        return self.boundaries(i)
 
     def to_dict(self) -> dict:
         extra = {} if self.param2 is None else {"param2": str(self.param2), "values2": self.values2.tolist()}
@@ -104,8 +114,9 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
     ----------
     family : mapping of ``plants.build`` arguments without ``speed`` (``eps`` allowed)
     param : str or callable — see :mod:`workbench.sweep`
-    values : 1-D array, the parameter (SI)
-    speeds : 1-D array, m/s (> 0)
+    values : 1-D array, the parameter (SI); a strictly monotonic grid, kept ascending
+    speeds : 1-D array, m/s (> 0; numbers, quantities or strings), strictly monotonic,
+        kept ascending so that 'loses'/'regains' always read as speed rises
     mode : {'full', 'adaptive'}
         'full' solves every grid point: matrices stacked and sent to LAPACK in
         chunks.  'adaptive' solves a lattice of stride ``coarse`` and then only
@@ -117,26 +128,33 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
         map is then at the one speed in ``speeds``.  Models are assembled along ``param``
         once per value of ``param2`` (exactly batched where affine).
     """
-    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if mode not in ("full", "adaptive"):
         raise ModelError(f"mode={mode!r}: expected 'full' or 'adaptive'")
+    coarse = guards.count(coarse, "coarse", minimum=1)
     name = getattr(param, "__name__", param)
+    values = guards.value_grid(values, f"values of {name!r}")
+    if param2 is None and values2 is not None:
+        raise ModelError("stability_map: values2 given without param2 (the second parameter)")
     if param2 is None:
-        if speeds.ndim != 1 or speeds.size < 2 or not np.all(speeds > 0):
-            raise ModelError("speeds: expected a 1-D array of at least 2 speeds > 0 (m/s)")
+        speeds = guards.speed_grid(speeds, "speeds", min_size=2)
+        guards.check_size(f"stability_map: {values.size:,} values × {speeds.size:,} speeds",
+                          values.size * speeds.size, "map_points")
         stack = stack_models(family, param, values)
         grid, model, vals, cols_n = _SpeedColumns(stack, speeds), stack.model, stack.values, len(speeds)
         name2, vals2 = None, None
     else:
-        if speeds.size != 1 or not speeds[0] > 0:
+        speeds = guards.speeds(speeds)
+        if speeds.size != 1:
             raise ModelError("a two-parameter map is at one speed: give speeds as a single value > 0 (m/s)")
         from .sweep import family_at
-        vals2 = np.asarray(values2, dtype=float)
-        if vals2.ndim != 1 or vals2.size < 2:
-            raise ModelError("values2: expected a 1-D array of at least 2 values")
+        name2 = getattr(param2, "__name__", param2)
+        if values2 is None:
+            raise ModelError(f"stability_map: param2 = {name2!r} needs values2 (its grid, SI)")
+        vals2 = guards.value_grid(values2, f"values2 of {name2!r}", min_size=2)
+        guards.check_size(f"stability_map: {values.size:,} values × {vals2.size:,} values2",
+                          values.size * vals2.size, "map_points")
         stacks = [stack_models(family_at(family, param2, v), param, values) for v in vals2]
         grid, model, vals, cols_n = _ParamColumns(stacks, speeds[0]), stacks[0].model, stacks[0].values, len(vals2)
-        name2 = getattr(param2, "__name__", param2)
     nv, ns = len(vals), cols_n
     if mode == "full":
         a = _abscissa_grid(model, grid, (nv, ns), Progress(nv, f"stability map {name}", progress))

@@ -6,6 +6,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from plants.realization import system_matrix
+from plants.units import speed_to_si
+
+from .family import as_model
 
 PRIMARY = "primary hunting"
 SECONDARY = "secondary hunting"
@@ -62,8 +65,10 @@ class Mode:
 
 
 def modes(model, speed: float) -> list[Mode]:
-    """All oscillatory and real modes at ``speed`` (one per conjugate pair), least damped first."""
-    A = system_matrix(model, speed)
+    """All oscillatory and real modes at ``speed`` (m/s, quantity or string; one per
+    conjugate pair), least damped first.  ``model`` is a model or a plant family."""
+    model = as_model(model)
+    A = system_matrix(model, speed_to_si(speed))
     lam, vec = np.linalg.eig(A)
     n = model.n_dof
     out = []

@@ -8,7 +8,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import FuncFormatter, NullFormatter  # noqa: E402
+
+from plants.units import FT, INCH, MPH  # noqa: E402
 
 
 def _plain_log_labels(*axes):
@@ -19,28 +22,33 @@ def _plain_log_labels(*axes):
                 axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
                 axis.set_minor_formatter(NullFormatter())
 
-MPH = 0.44704
-
 
 def plot_asd(asd, *, goals=(), asymptotes=True, title=None):
     """Carbody ASD (g²/Hz) against frequency (Hz), one curve per speed, with LFA, HFE
     (Eqs. 4.2.2, 4.2.6) and any ride goals (with their provenance in the legend)."""
     fig, ax = plt.subplots(figsize=(7, 4.5))
+    unstable = []
     for i, v in enumerate(asd.speeds):
+        if not asd.stable[i]:                       # no stationary response: nothing to draw
+            unstable.append(Line2D([], [], ls="none", label=f"{v / MPH:.0f} mph: {asd.status[i]}"))
+            continue
         line, = ax.loglog(asd.frequency_hz, asd.psd[i], label=f"{v / MPH:.0f} mph")
         if asymptotes:
             ax.loglog(asd.frequency_hz, asd.lfa[i], ":", color=line.get_color(), lw=0.8)
             ax.loglog(asd.frequency_hz, asd.hfe[i], "--", color=line.get_color(), lw=0.8)
     for g in goals:
         ax.loglog(g.frequency_hz, g.psd_g2_per_hz, "k-", lw=1.5, label=f"goal: {g.name} ({g.provenance})")
-    lo, hi = np.nanmin(asd.psd[asd.psd > 0]), np.nanmax(asd.psd)
-    ax.set_ylim(lo / 3, hi * 10)
+    shown = asd.psd[np.isfinite(asd.psd) & (asd.psd > 0)]
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(asd.frequency_hz[0], asd.frequency_hz[-1])
+    ax.set_ylim(*((shown.min() / 3, shown.max() * 10) if shown.size else (1e-12, 1.0)))
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"lateral acceleration PSD at {asd.location} [g²/Hz]")
     ax.set_title(title or f"Carbody ASD ({asd.approximation}); dotted LFA, dashed HFE")
     _plain_log_labels(ax)
     ax.grid(True, lw=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(handles=ax.get_legend_handles_labels()[0] + unstable, fontsize=7)
     fig.tight_layout()
     return fig
 
@@ -74,7 +82,7 @@ def plot_root_locus(rl, *, title=None, mark=None):
 def plot_stability_map(smap, *, value_label=None, title=None):
     """Unstable region (shaded) over parameter × speed (ft/s, as the thesis plots)."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    V = smap.speeds / 0.3048
+    V = smap.speeds / FT
     ax.contourf(V, smap.values, (~smap.stable).astype(float), levels=[0.5, 1.5], colors=["0.7"])
     ax.contour(V, smap.values, smap.stable.astype(float), levels=[0.5], colors="k", linewidths=1)
     ax.set_xlabel("speed V [ft/s]")
@@ -111,7 +119,7 @@ def plot_tracking(results, *, title=None):
 
 def plot_curving(results, *, title=None):
     """Steady curving error y_b·R (in·ft, the thesis's Ch. 10 unit) against speed (ft/s)."""
-    curves = [(c.speeds / 0.3048, c.yR[s] / (0.0254 * 0.3048), f"{label}{' truck ' + s if s else ''}")
+    curves = [(c.speeds / FT, c.yR[s] / (INCH * FT), f"{label}{' truck ' + s if s else ''}")
               for label, c in results.items() for s in c.trucks]
     return line_figure(curves, xlabel="speed [ft/s]", ylabel="y_b·R [in·ft]",
                        title=title or "Steady curving error (Eqs. 10.2.18-20)")
@@ -119,7 +127,7 @@ def plot_curving(results, *, title=None):
 
 def plot_damping_vs_speed(speeds, damping, labels, *, title=None):
     """Damping ratio of the least-damped mode against speed (ft/s), thesis Fig. 3-13 style."""
-    V = np.asarray(speeds) / 0.3048
+    V = np.asarray(speeds) / FT
     return line_figure([(V, z, lab) for z, lab in zip(damping, labels)], xlabel="speed [ft/s]",
                        ylabel="damping ratio ζ", title=title or "Least-damped mode", hline=0.0)
 

@@ -22,11 +22,22 @@ def output_rows(model, output):
                          "or a carbody position rho (float)") from None
 
 
+#: (speed, frequency) points per batched solve: bounds the temporaries (a few kB per point).
+CHUNK_POINTS = 50_000
+
+
 def rail_response(model, output, speeds, omega, *, delays: bool = True, input_name="y_rf"):
-    """Complex response of ``output`` per unit ``input_name``, shape (n_speeds, n_omega)."""
+    """Complex response of ``output`` per unit ``input_name``, shape (n_speeds, n_omega),
+    solved in batches of at most :data:`CHUNK_POINTS` points (same numbers, bounded memory)."""
     o = output_rows(model, output)
-    Q, d = solve(model, speeds, omega, (input_name,), delays=delays)
-    return output_response(o, Q, d, omega, (input_name,))[..., 0]
+    V = np.atleast_1d(np.asarray(speeds, dtype=float))
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    step = max(1, CHUNK_POINTS // max(1, V.size))
+    out = np.empty((V.size, w.size), dtype=complex)
+    for j in range(0, w.size, step):
+        Q, d = solve(model, V, w[j:j + step], (input_name,), delays=delays)
+        out[:, j:j + step] = output_response(o, Q, d, w[j:j + step], (input_name,))[..., 0]
+    return out
 
 
 def pole_patch(model, speeds, w_lo, w_hi, *, n, theta=1.5, max_damping=None, closed=False):

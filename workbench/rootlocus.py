@@ -11,6 +11,7 @@ from plants import ModelError
 from plants.realization import system_matrix
 from plants.units import speed_to_si
 
+from . import guards
 from .family import as_model
 from .margins import loop_statespace
 from .modes import energy_split, label_from_split
@@ -53,9 +54,7 @@ def track_branches(eig: np.ndarray) -> np.ndarray:
 def _eigs(family, param, values, speed):
     if param == "speed":
         model = as_model(family)
-        v = np.array([speed_to_si(x) for x in values])
-        if np.any(v <= 0):
-            raise ModelError("speed values must be > 0 (m/s)")
+        v = np.asarray(values, dtype=float)
         return model, v, np.linalg.eig(system_matrix(model, v))
     stack = stack_models(family, param, values)
     C = stack.C0 + stack.C1 / speed
@@ -69,10 +68,17 @@ def root_locus(family, param, values, *, speed=None, refine: int = 4) -> RootLoc
     Between two steps whose matching is ambiguous (a pole moves more than half
     the distance to its nearest neighbour) the step is subdivided, up to
     ``refine`` times, before matching, so that branches do not swap at close
-    approaches.
+    approaches.  ``values`` form a strictly monotonic grid (kept ascending); speeds (as
+    values or ``speed=``) are m/s numbers, quantities or strings ('100 mph'), > 0.
     """
-    values = np.asarray(values, dtype=float)
-    if param != "speed":
+    refine = guards.count(refine, "refine", minimum=0)
+    if isinstance(param, str) and param == "speed":
+        if speed is not None:
+            raise ModelError("root_locus: param='speed' runs over the speeds in values; do not give speed=")
+        values = guards.speed_grid(values, "values (speeds)")
+        guards.check_size("values (speeds)", values.size, "parameter_values")
+    else:
+        values = guards.value_grid(values, f"values of {getattr(param, '__name__', param)!r}")
         if speed is None:
             raise ModelError("root_locus: give speed= (m/s) unless the parameter is the speed")
         speed = speed_to_si(speed)
@@ -109,6 +115,7 @@ def siso_loop(family, param, value0, *, speed):
     one (e.g. a mass) raises :class:`ModelError`.
     """
     speed = speed_to_si(speed)
+    value0 = float(guards.real_array([value0], "value0")[0])
     stack = stack_models(family, param, [value0, value0 + 0.5, value0 + 1.0])
     if not stack.affine:
         raise ModelError(f"parameter {param!r} does not enter the model affinely; no SISO loop")

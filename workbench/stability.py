@@ -6,32 +6,52 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
+import plants
 from plants import ModelError
 from plants.realization import system_matrix
-from plants.units import speed_to_si
+from plants.units import FT, MPH, speed_to_si
 
+from . import guards
 from .family import as_model
+from .guards import UNSTABLE_TOL
 from .modes import Mode, modes
 
-#: Real parts above this (1/s) count as unstable; a neutral pole at 0 (e.g. an
-#: RIW truck with no gravitational stiffness drifting laterally) is not.
-UNSTABLE_TOL = 1e-9
+__all__ = ["UNSTABLE_TOL", "Crossing", "CriticalSpeeds", "critical_speeds", "least_damped",
+           "spectral_abscissa"]
+
+#: Speeds per LAPACK batch (bounds the memory of long speed grids).
+_CHUNK = 20_000
 
 
 def spectral_abscissa(model, speeds) -> np.ndarray:
-    """max Re λ(A(V)) for each speed (1/s), eigenvalues of all speeds in one LAPACK batch."""
-    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    return np.linalg.eigvals(system_matrix(model, speeds)).real.max(axis=-1)
+    """max Re λ(A(V)) for each speed (1/s), eigenvalues of the speeds in batched LAPACK calls.
+
+    ``model`` is a model or a plant family; ``speeds`` in m/s (or quantities/strings).
+    """
+    model = as_model(model)
+    V = guards.speeds(speeds)
+    out = np.empty(V.size)
+    for i in range(0, V.size, _CHUNK):
+        out[i:i + _CHUNK] = np.linalg.eigvals(system_matrix(model, V[i:i + _CHUNK])).real.max(axis=-1)
+    return out
 
 
-def least_damped(plant) -> Mode:
+def least_damped(plant, *, speed=None) -> Mode:
     """Least-damped mode (smallest damping ratio) of a plant: frequency, ζ and label.
 
-    The label comes from the eigenvector's kinetic-energy split
-    (:func:`workbench.modes.energy_split`): truck-dominated = secondary hunting,
-    carbody-lateral = primary hunting, carbody-yaw = yaw mode (fishtail).
+    ``plant`` is a :class:`plants.Plant`, or a plant family (mapping) or model together
+    with ``speed`` (m/s, quantity or string).  The label comes from the eigenvector's
+    kinetic-energy split (:func:`workbench.modes.energy_split`): truck-dominated =
+    secondary hunting, carbody-lateral = primary hunting, carbody-yaw = yaw mode (fishtail).
     """
-    return modes(plant.model, plant.speed)[0]
+    if isinstance(plant, plants.Plant):
+        if speed is not None:
+            raise ModelError("least_damped: a Plant has its own speed; pass speed= only with a family")
+        return modes(plant.model, plant.speed)[0]
+    if speed is None:
+        raise ModelError(f"least_damped: expected a plants.Plant, or a plant family with speed=; "
+                         f"got {type(plant).__name__} without a speed")
+    return modes(as_model(plant), speed_to_si(speed))[0]
 
 
 @dataclass(frozen=True)
@@ -45,11 +65,11 @@ class Crossing:
 
     @property
     def speed_ft_s(self) -> float:
-        return self.speed_m_s / 0.3048
+        return self.speed_m_s / FT
 
     @property
     def speed_mph(self) -> float:
-        return self.speed_m_s / 0.44704
+        return self.speed_m_s / MPH
 
     def to_dict(self) -> dict:
         return {"speed_m_s": self.speed_m_s, "speed_ft_s": self.speed_ft_s,
@@ -107,12 +127,16 @@ def critical_speeds(family, speed_range=(1.0, 150.0), *, grid_step=0.25, xtol=0.
     speed_range : (V_min, V_max), m/s or quantities/strings ('300 mph'); V_min > 0
     """
     model = as_model(family)
-    lo, hi = (speed_to_si(v) for v in speed_range)
-    if not (0 < lo < hi):
-        raise ModelError(f"speed_range = {speed_range!r}: expected 0 < V_min < V_max (m/s)")
-    if not grid_step > 0:
-        raise ModelError(f"grid_step = {grid_step!r}: must be > 0 (m/s)")
+    if isinstance(speed_range, (str, bytes)) or np.ndim(speed_range) != 1 or len(speed_range) != 2:
+        raise ModelError(f"speed_range = {speed_range!r}: expected (V_min, V_max), e.g. (1.0, 150.0) m/s")
+    lo, hi = (speed_to_si(v, f"speed_range[{i}]") for i, v in enumerate(speed_range))
+    if not lo < hi:
+        raise ModelError(f"speed_range = {speed_range!r}: expected V_min < V_max")
+    grid_step = guards.positive(grid_step, "grid_step", "m/s")
+    xtol = guards.positive(xtol, "xtol", "m/s")
     n = max(2, int(np.ceil((hi - lo) / grid_step)) + 1)
+    guards.check_size(f"critical_speeds: speed_range {lo:g}–{hi:g} m/s at grid_step {grid_step:g} m/s",
+                      n, "speed_grid")
     V = np.linspace(lo, hi, n)
     a = spectral_abscissa(model, V) - UNSTABLE_TOL
     unstable = a > 0

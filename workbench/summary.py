@@ -6,22 +6,24 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from plants import ModelError
+from plants.units import INCH, MPH
 
+from . import guards
 from .family import as_model
 from .margins import loop_margins
 from .power import control_power
 from .ride import acceleration_psd, ride_indices
-from .stability import critical_speeds, spectral_abscissa
+from .stability import critical_speeds
 from .tracking import rms_tracking_error
-
-MPH = 0.44704
 
 
 @dataclass(frozen=True)
 class DesignSummary:
-    """Critical speeds over ``speed_range`` and, per speed (m/s): stability, ASD hunting
-    peak (Hz, g²/Hz) in 0.3–5 Hz at ``location``, ride indices, RMS tracking error (m),
-    control power (W) and loop margins at ``actuator`` (None where not applicable)."""
+    """Critical speeds over ``speed_range`` and, per speed (m/s): stability and its
+    ``status`` ("stable" or "unstable (ζ = … at … Hz)"), ASD hunting peak (Hz, g²/Hz) in
+    0.3–5 Hz at ``location``, ride indices, RMS tracking error (m), control power (W) —
+    these only at stable speeds — and loop margins at ``actuator`` (None where not
+    applicable)."""
 
     name: str
     critical: object
@@ -44,12 +46,12 @@ class DesignSummary:
         for r in self.rows:
             out.append(f"  at {r['speed_mph']:.0f} mph:")
             if not r["stable"]:
-                out.append("    unstable: no ride, tracking or power figures")
+                out.append(f"    {r['status']}: no ride, tracking or power figures")
                 continue
             out.append(f"    ASD hunting peak {r['asd_peak_hz']:.3f} Hz, {r['asd_peak_g2_per_hz']:.3e} g²/Hz;"
                        f" RMS {r['rms_g']:.4f} g, ISO a_w {r['iso_awd_m_s2']:.3f} m/s²"
                        f" ({r['iso_comfort']}), Sperling W_z {r['sperling_wz']:.2f}")
-            out.append(f"    RMS tracking error {r['rms_te_m'] / 0.0254:.4f} in;"
+            out.append(f"    RMS tracking error {r['rms_te_m'] / INCH:.4f} in;"
                        f" control power {r['control_power_w']:.1f} W ({r['control_power_hp']:.3f} hp)")
             m = r.get("margins")
             if m:
@@ -66,17 +68,19 @@ def design_summary(family, speeds, *, name="design", speed_range=(1.0, 150.0),
                    location=None, actuator=None) -> DesignSummary:
     """Summarise ``family`` at ``speeds`` (m/s); see :class:`DesignSummary`."""
     model = as_model(family)
-    V = np.atleast_1d(np.asarray(speeds, dtype=float))
+    V = guards.speeds(speeds)
     location = location or ("a_c" if model.config["carbody"] == "lmo" else "a_c2")
     controlled = any(np.any(u) for u in model.U)
     if actuator is None and controlled:
         actuator = "T_bc" if "T_bc" in model.actuators else "T_bc1"
+    if actuator is not None and actuator not in model.actuators:
+        raise ModelError(f"actuator = {actuator!r}: expected one of {list(model.actuators)}")
     crit = critical_speeds(model, speed_range)
-    stable = spectral_abscissa(model, V) < 0
+    stable, status = guards.stability_status(model, V)
     f = np.logspace(-1, 2, 3000)
     rows = []
-    for v, ok in zip(V, stable):
-        r = {"speed_m_s": float(v), "speed_mph": float(v / MPH), "stable": bool(ok)}
+    for v, ok, st in zip(V, stable, status):
+        r = {"speed_m_s": float(v), "speed_mph": float(v / MPH), "stable": bool(ok), "status": st}
         if ok:
             asd = acceleration_psd(model, f, [v], location=location)
             fp, pp = asd.peak((0.3, 5.0))

@@ -5,7 +5,8 @@ A parameter is named by a string:
 * a :class:`plants.VehicleParams` field (``"K_b"``, ``"f"``, …), value in SI;
 * a gain ``"D1"`` … ``"D18"`` (SI), replacing that gain in the family's gains;
 * ``"eps1"``, ``"eps2"``, ``"eps3"``: a relative-steering gain (Eqs. 7.1.4–7.1.6),
-  the other two ε taken from ``family['eps']`` if given, else 0;
+  the other two ε taken from ``family['eps']`` if given, else 0; the steering gains are
+  added to the family's own ``gains`` (see :func:`workbench.as_model`), never replace them;
 * ``"speed"`` (root loci only), m/s;
 
 or by a callable ``value -> family mapping`` for anything else (e.g. σ_k of an
@@ -24,6 +25,7 @@ from plants import ModelError
 from plants.control_law import GAIN_NAMES
 from plants.params import field_names
 
+from . import guards
 from .family import as_model
 
 EPS = ("eps1", "eps2", "eps3")
@@ -36,8 +38,10 @@ def family_at(family: Mapping, param, value) -> Mapping:
         if not isinstance(fam, Mapping):
             raise ModelError("a callable parameter must return a family mapping")
         return fam
+    if "params" not in family:
+        raise ModelError("family: missing key 'params'")
     fam = dict(family)
-    if param in field_names():
+    if isinstance(param, str) and param in field_names():
         fam["params"] = fam["params"].replace(**{param: float(value)})
     elif param in GAIN_NAMES:
         gains = dict(fam.get("gains") or {})
@@ -46,10 +50,10 @@ def family_at(family: Mapping, param, value) -> Mapping:
         gains[param] = float(value)
         fam["gains"] = gains
     elif param in EPS:
-        from controllers import relative_steering
-        eps = list(fam.pop("eps", (0.0, 0.0, 0.0)))
+        from controllers.steering import eps_triple
+        eps = list(eps_triple(fam.get("eps", (0.0, 0.0, 0.0)), "family['eps']"))
         eps[EPS.index(param)] = float(value)
-        fam["gains"] = relative_steering(fam["params"], eps)
+        fam["eps"] = tuple(eps)                  # added to fam['gains'] by as_model
     else:
         raise ModelError(f"parameter {param!r}: expected a VehicleParams field {field_names()}, "
                          "a gain D1…D18, eps1/eps2/eps3 or a callable")
@@ -75,10 +79,10 @@ class ModelStack:
 
 
 def stack_models(family, param, values) -> ModelStack:
-    """Assemble the family along ``param`` (see module docstring)."""
-    values = np.asarray(values, dtype=float)
-    if values.ndim != 1 or values.size < 1 or not np.all(np.isfinite(values)):
-        raise ModelError(f"values for {param!r}: expected a non-empty 1-D array of finite numbers")
+    """Assemble the family along ``param`` (see module docstring); ``values`` as given
+    (the callers make them an ascending grid)."""
+    values = guards.real_array(values, f"values of {getattr(param, '__name__', param)!r}")
+    guards.check_size(f"values of {getattr(param, '__name__', param)!r}", values.size, "parameter_values")
     if not isinstance(family, Mapping):
         raise ModelError("family: expected a mapping of plants.build arguments (without speed)")
     build = lambda v: as_model(family_at(family, param, v))

@@ -7,10 +7,12 @@ import numpy as np
 from scipy.special import sici
 
 from plants import ModelError
+from plants.units import INCH
 
+from . import guards
 from .family import as_model
 from .response import output_rows, pole_patch, rail_response
-from .ride import DEFAULT_ROUGHNESS
+from .ride import DEFAULT_ROUGHNESS, roughness_m
 
 
 def _tail(o, offsets, V, W):
@@ -30,22 +32,27 @@ def _tail(o, offsets, V, W):
 @dataclass(frozen=True)
 class TrackingError:
     """RMS tracking error (m) per speed (m/s) for ``output``; ``rel_accuracy`` is the
-    achieved relative accuracy of each integral (stated, checked by grid doubling)."""
+    achieved relative accuracy of each integral (stated, checked by grid doubling).
+    ``stable``/``status`` per speed: at an unstable speed the RMS is NaN (unbounded)."""
 
     speeds: np.ndarray
     rms_m: np.ndarray
     output: str
     rel_accuracy: np.ndarray
     roughness_m: float
+    stable: np.ndarray = None
+    status: list = None
 
     @property
     def rms_inch(self) -> np.ndarray:
-        return self.rms_m / 0.0254
+        return self.rms_m / INCH
 
     def to_dict(self) -> dict:
-        return {"speeds_m_s": self.speeds.tolist(), "rms_m": self.rms_m.tolist(),
-                "rms_inch": self.rms_inch.tolist(), "output": self.output,
-                "rel_accuracy": self.rel_accuracy.tolist(), "roughness_m": self.roughness_m}
+        n = guards.nan_to_none
+        return {"speeds_m_s": self.speeds.tolist(), "stable": [bool(s) for s in self.stable],
+                "status": list(self.status), "rms_m": n(self.rms_m),
+                "rms_inch": n(self.rms_inch), "output": self.output,
+                "rel_accuracy": n(self.rel_accuracy), "roughness_m": self.roughness_m}
 
 
 def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: float = DEFAULT_ROUGHNESS,
@@ -63,24 +70,29 @@ def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: 
       ω_hi is raised until the truck's own share there is below rtol/10.
 
     ``output`` defaults to ``te`` (LMO) or ``te1`` (RPB, front truck; pass ``te2`` for
-    the rear).  Raises :class:`ModelError` if ``rtol`` is not reached, and at an
-    unstable speed, where the RMS is unbounded.
+    the rear).  At an unstable speed, where the RMS is unbounded, it is NaN and its
+    ``status`` says so.  Raises :class:`ModelError` if ``rtol`` is not reached.
     """
     model = as_model(family)
+    V = guards.speeds(speeds)
+    roughness = roughness_m(roughness)
+    rtol = guards.positive(rtol, "rtol", "")
+    if not rtol < 0.1:
+        raise ModelError(f"rtol = {rtol!r}: expected a relative accuracy below 0.1 (e.g. 1e-4)")
+    max_doublings = guards.count(max_doublings, "max_doublings", minimum=1)
+    guards.check_size(f"rms_tracking_error: max_doublings = {max_doublings} (a grid of "
+                      f"{2000 * 2 ** (max_doublings - 1):,} frequencies)", 2000 * 2 ** (max_doublings - 1),
+                      "response_points")
     if output is None:
         output = "te" if "te" in model.outputs else "te1"
     o = output_rows(model, output)
     if o.unit != "m" or not np.any(o.w_row):
         raise ModelError(f"output {o.name!r} is not a tracking error (expected te, te1, te2)")
-    V = np.atleast_1d(np.asarray(speeds, dtype=float))
-    from plants.realization import system_matrix
-    abscissa = np.linalg.eigvals(system_matrix(model, V)).real.max(axis=-1)
-    rms, acc = np.empty(len(V)), np.empty(len(V))
+    stable, status = guards.stability_status(model, V)
+    rms, acc = np.full(len(V), np.nan), np.full(len(V), np.nan)
     y_only = type(o)(o.name, o.unit, "", o.q_row, o.v_row, o.a_row, 0 * o.w_row)
-    for i, v in enumerate(V):
-        if abscissa[i] >= 0:
-            raise ModelError(f"speed {v:.4g} m/s: the vehicle is unstable (max Re λ = "
-                             f"{abscissa[i]:.3g} 1/s); the RMS tracking error is unbounded")
+    for i in np.flatnonzero(stable):
+        v = V[i]
         w_lo, w_hi = 1e-3, 2 * np.pi * 200.0
         for _ in range(8):                       # push ω_hi until the truck term is negligible
             yb = np.abs(rail_response(model, y_only, [v], [w_hi])[0, 0])
@@ -104,4 +116,4 @@ def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: 
             raise ModelError(f"speed {v:.4g} m/s: RMS tracking error did not converge to rtol={rtol}")
         rms[i] = np.sqrt(total)
         acc[i] = abs(total - prev) / total
-    return TrackingError(V, rms, o.name, acc, roughness)
+    return TrackingError(V, rms, o.name, acc, roughness, stable, status)

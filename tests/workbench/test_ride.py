@@ -142,13 +142,63 @@ def test_ride_goal_from_files_and_exceedance(tmp_path, baseline):
 
 
 @pytest.mark.parametrize("text,match", [
-    ("frequency_hz,psd_g2_per_hz\n1,1\n2,1\n", "provenance"),
-    ("# provenance: x\nf,p\n1,1\n", "header"),
-    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n2,1\n1,1\n", "increase"),
-    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1,abc\n2,1\n", "row"),
+    ("frequency_hz,psd_g2_per_hz\n1,1\n2,1\n", r"g.csv: missing '# provenance: …' line"),
+    ("# provenance: x\nf,p\n1,1\n", r"g.csv: expected the header 'frequency_hz,psd_g2_per_hz'"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n2,1\n1,1\n",
+     r"g.csv:4: frequency_hz = 1 Hz does not increase \(previous row 2 Hz\)"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1,abc\n2,1\n",
+     r"g.csv:3: psd_g2_per_hz = 'abc': expected a finite number > 0"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1,1e-4\n2,nan\n3,1e-4\n",
+     r"g.csv:4: psd_g2_per_hz = 'nan': expected a finite number > 0"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1,1e-4\ninf,1e-4\n",
+     r"g.csv:4: frequency_hz = 'inf': expected a finite number > 0"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1,1e-4,5\n2,1e-4\n",
+     r"g.csv:3: expected two values \(frequency_hz, psd_g2_per_hz\), got 3: '1,1e-4,5'"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1\n2,1e-4\n", r"g.csv:3: expected two values .*got 1"),
+    ("# provenance: x\nfrequency_hz,psd_g2_per_hz\n1,-1e-4\n2,1e-4\n",
+     r"g.csv:3: psd_g2_per_hz = '-1e-4': expected a finite number > 0"),
 ])
 def test_ride_goal_errors(tmp_path, text, match):
+    """Every bad CSV row is refused with the file, the line and the value (the bug: a
+    row of 3 columns was silently re-paired, NaN accepted and ignored)."""
     p = tmp_path / "g.csv"
     p.write_text(text)
     with pytest.raises(plants.ModelError, match=match):
         workbench.load_ride_goal(p)
+
+
+@pytest.mark.parametrize("body,match", [
+    ('frequency_hz = [1.0, nan]\npsd_g2_per_hz = [1e-4, 1e-4]', r"g.toml: frequency_hz\[1\] = nan: expected a finite number > 0"),
+    ('frequency_hz = [1.0, 2.0]\npsd_g2_per_hz = [1e-4, inf]', r"g.toml: psd_g2_per_hz\[1\] = inf: expected a finite number > 0"),
+    ('frequency_hz = [1.0, 2.0]\npsd_g2_per_hz = [1e-4, "x"]', r"g.toml: psd_g2_per_hz\[1\] = 'x': expected a finite number > 0"),
+    ('frequency_hz = [1.0, 2.0, 3.0]\npsd_g2_per_hz = [1e-4, 1e-4]', r"g.toml: ride goal 'g': need >= 2 .*got 3 frequencies and 2 values"),
+    ('frequency_hz = 1.0\npsd_g2_per_hz = [1e-4]', r"g.toml: frequency_hz = 1.0: expected an array of numbers"),
+])
+def test_ride_goal_toml_errors(tmp_path, body, match):
+    p = tmp_path / "g.toml"
+    p.write_text('provenance = "synthetic"\n' + body + "\n")
+    with pytest.raises(plants.ModelError, match=match):
+        workbench.load_ride_goal(p)
+
+
+def test_ride_goal_in_the_api_refuses_nan_and_bad_files(tmp_path):
+    with pytest.raises(plants.ModelError, match=r"ride goal 'g': psd_g2_per_hz\[1\] = nan: expected a finite number > 0"):
+        workbench.RideGoal("g", "synthetic", [1.0, 2.0], [1e-4, float("nan")])
+    p = tmp_path / "latin1.csv"
+    p.write_bytes(b"# provenance: caf\xe9\nfrequency_hz,psd_g2_per_hz\n1,1\n2,1\n")
+    with pytest.raises(plants.ModelError, match=r"latin1.csv:1: not UTF-8 text \(byte 0xe9"):
+        workbench.load_ride_goal(p)
+    with pytest.raises(plants.ModelError, match=r"none.csv: no such ride-goal file"):
+        workbench.load_ride_goal(tmp_path / "none.csv")
+
+
+def test_ride_indices_do_not_depend_on_the_plotted_band(baseline):
+    """The indices are integrated on their own grid over their fixed bands: an ASD
+    computed only over 1–3 Hz (which covers none of the bands) gives the indices of the
+    full 0.1–100 Hz ASD, within the trapezoid accuracy of the two grids (1e-4)."""
+    plant = plants.build(baseline, speed=V100)
+    wide = workbench.ride_indices(workbench.acceleration_psd(plant, np.logspace(-1, 2, 2000)))
+    narrow = workbench.ride_indices(workbench.acceleration_psd(plant, np.linspace(1.0, 3.0, 50)))
+    for key in ("rms_m_s2", "iso_awd_m_s2", "sperling_wz"):
+        assert getattr(narrow, key)[0] == pytest.approx(getattr(wide, key)[0], rel=1e-4)
+    assert narrow.band_hz == (0.3, 30.0) and narrow.iso_band_hz == (0.5, 80.0)

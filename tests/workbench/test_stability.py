@@ -129,3 +129,23 @@ def test_two_parameter_map_at_one_speed(baseline):
         assert full.abscissa[i, j] == pytest.approx(direct, rel=1e-9, abs=1e-12)
     with pytest.raises(plants.ModelError, match="one speed"):
         workbench.stability_map(fam, "K_b", kb, [60.0, 80.0], param2="f", values2=f)
+
+
+@pytest.mark.parametrize("carbody", ["lmo", "rpb"])
+def test_crossing_reports_the_mode_that_crosses_and_its_speed_in_each_unit(baseline, carbody):
+    """The crossing's mode is the pole on the imaginary axis at V_c: the plant's own
+    rightmost pole just above V_c (probe 0.01 m/s, the root-finding tolerance), with
+    |ζ| ≈ 0 — not the most damped mode at the other end of the list.  Its speed in ft/s
+    and mph from the exact definitions (1 ft = 0.3048 m, 1 mile = 1609.344 m)."""
+    cs = workbench.critical_speeds(dict(params=baseline, carbody=carbody), (50.0, 120.0))
+    c = cs.crossings[0]
+    assert c.direction == "loses"
+    lam = plants.build(baseline, carbody, speed=c.speed_m_s + 0.01).poles()
+    top = lam[np.argmax(lam.real)]
+    assert c.mode.pole.real == pytest.approx(top.real, abs=1e-9)
+    assert abs(c.mode.pole.imag) == pytest.approx(abs(top.imag), rel=1e-9)
+    assert abs(c.mode.damping_ratio) < 1e-3
+    assert c.speed_ft_s == pytest.approx(c.speed_m_s / 0.3048, rel=1e-15)
+    assert c.speed_mph == pytest.approx(c.speed_m_s * 3600 / 1609.344, rel=1e-15)
+    d = c.to_dict()
+    assert d["speed_mph"] == c.speed_mph and d["direction"] == "loses"

@@ -34,9 +34,11 @@ def test_tracking_integral_independent_brute_force(baseline):
     assert te.rms_m[0] == pytest.approx(np.sqrt(ms), rel=2e-4)
 
 
-def test_unstable_speed_is_an_error(baseline):
-    with pytest.raises(plants.ModelError, match="unstable"):
-        workbench.rms_tracking_error(dict(params=baseline), [95.0])
+def test_unstable_speed_gives_no_number(baseline):
+    """Above V_c (89.6 m/s) the RMS is unbounded: NaN and a status, not an exception
+    (see tests/workbench/test_unstable_speeds.py for the rule across analyses)."""
+    te = workbench.rms_tracking_error(dict(params=baseline), [95.0])
+    assert np.isnan(te.rms_m[0]) and te.status[0].startswith("unstable (ζ = -")
 
 
 def test_curving_rc_low_speed_limit(baseline):

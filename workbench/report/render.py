@@ -62,17 +62,17 @@ def analyze(design, study):
            "gains": model.config["gains"], "location": loc}
     cs = critical_speeds(model, study.speed_range)
     res["critical"] = cs.to_dict()
-    stable = spectral_abscissa(model, V) < 0
+    asd = acceleration_psd(model, F_HZ, V, location=loc)
+    stable = asd.stable                       # one rule: no ride, tracking or power number where unstable
     res["stable"] = [bool(s) for s in stable]
     objs = {"critical": cs, "model": model}
     rows = []
-    asd = acceleration_psd(model, F_HZ, V, location=loc)
     ri = ride_indices(asd)
     fpk, ppk = asd.peak((0.3, 5.0))
     cp = control_power(model, V)
     curv = steady_curving(model, V) if not (model.config["yaw_secondary"] == "series") else None
     for i, v in enumerate(V):
-        r = {"speed_m_s": float(v), "stable": bool(stable[i])}
+        r = {"speed_m_s": float(v), "stable": bool(stable[i]), "status": asd.status[i]}
         if stable[i]:
             r.update(asd_peak_hz=float(fpk[i]), asd_peak_g2_per_hz=float(ppk[i]),
                      rms_g=float(ri.rms_g[i]), iso_awd_m_s2=float(ri.iso_awd_m_s2[i]),
@@ -204,7 +204,7 @@ def _ride_md(res, figs):
             rows.append([fmt(r["speed_m_s"] / MPH, 3), fmt(r["asd_peak_hz"]), fmt(r["asd_peak_g2_per_hz"]),
                          fmt(r["rms_g"]), fmt(r["iso_awd_m_s2"]), r["iso_comfort"], fmt(r["sperling_wz"], 3)])
         else:
-            rows.append([fmt(r["speed_m_s"] / MPH, 3), "unstable", "", "", "", "", ""])
+            rows.append([fmt(r["speed_m_s"] / MPH, 3), r["status"], "", "", "", "", ""])
     md.append(_table(["V [mph]", "ASD peak 0.3–5 Hz [Hz]", "peak [g²/Hz]", "RMS 0.3–30 Hz [g]",
                       "ISO 2631 a_w [m/s²]", "ISO wording", "Sperling W_z"], rows))
     md.append("")
@@ -225,7 +225,7 @@ def _tracking_md(res, figs):
             rows.append([fmt(r["speed_m_s"] / MPH, 3), fmt(r["rms_te_in"]), curv or "—",
                          fmt(r["control_power_hp"])])
         else:
-            rows.append([fmt(r["speed_m_s"] / MPH, 3), "unstable", curv or "—", "—"])
+            rows.append([fmt(r["speed_m_s"] / MPH, 3), r["status"], curv or "—", "—"])
     md.append(_table(["V [mph]", "RMS tracking error [in]", "steady curving y_b·R [in·ft]",
                       "control power 0.3–30 Hz [hp]"], rows))
     md.append("")

@@ -1,0 +1,183 @@
+"""Guards shared by the public entries of the workbench: speeds and grids, frequency
+bands and positive quantities, the stability status per speed, and caps on work sizes.
+
+Every check raises a :class:`ValueError` subclass (``plants.ParameterError``,
+``plants.ModelError`` or :class:`GridSizeError`) whose message names the argument, the
+value and what was expected, so that the command line can print it as one line.
+"""
+from __future__ import annotations
+
+import os
+from numbers import Integral, Real
+
+import numpy as np
+
+from plants.errors import ModelError
+from plants.units import show, speeds_to_si, to_si
+
+#: Real parts above this (1/s) count as unstable; a neutral pole at 0 (e.g. an RIW truck
+#: with no gravitational stiffness drifting laterally) is not.
+UNSTABLE_TOL = 1e-9
+
+
+class GridSizeError(ModelError):
+    """A grid, sweep or batch is larger than the workbench's cap (memory or time)."""
+
+
+#: Caps on the size of one computation (points).  Raise one for a session with
+#: ``workbench.guards.LIMITS[key] = n``, or from the shell (command line included) with
+#: the environment variable ``RAILWB_LIMIT_<KEY>``, e.g. ``RAILWB_LIMIT_SPEED_GRID=1000000``.
+LIMITS = {
+    "speed_grid": 200_000,          # critical speeds: (V_max − V_min)/grid_step + 1
+    "response_points": 5_000_000,   # frequency responses: frequencies × speeds
+    "parameter_values": 100_000,    # values along one swept parameter (maps, root loci)
+    "map_points": 4_000_000,        # stability maps: values × speeds (or × values2)
+}
+
+
+def limit(key: str) -> int:
+    """The cap called ``key`` (see :data:`LIMITS`), the environment variable first."""
+    env = os.environ.get(f"RAILWB_LIMIT_{key.upper()}")
+    if env is None:
+        return int(LIMITS[key])
+    try:
+        n = int(float(env))
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise GridSizeError(f"RAILWB_LIMIT_{key.upper()}={env!r}: expected a positive whole number")
+    return n
+
+
+def check_size(what: str, size: int, key: str) -> None:
+    """Raise :class:`GridSizeError` if ``size`` points exceed the cap ``key``."""
+    cap = limit(key)
+    if size > cap:
+        raise GridSizeError(
+            f"{what}: {int(size):,} points exceeds the limit of {cap:,} ('{key}'); use a coarser "
+            f"grid, or raise the limit with RAILWB_LIMIT_{key.upper()}=N (environment) or "
+            f"workbench.guards.LIMITS['{key}'] = N")
+
+
+def speeds(values, name: str = "speeds") -> np.ndarray:
+    """Speeds in m/s (numbers, quantities or strings such as '100 mph'), each finite, > 0."""
+    return speeds_to_si(values, name)
+
+
+def real_array(values, name: str, *, min_size: int = 1) -> np.ndarray:
+    """A 1-D array of at least ``min_size`` finite real numbers."""
+    if isinstance(values, (str, bytes)) or isinstance(values, (bool, np.bool_)):
+        raise ModelError(f"{name}: expected a list of numbers, got {values!r}")
+    try:
+        a = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{name}: expected a list of numbers, got {values!r}") from None
+    a = np.atleast_1d(a)
+    if a.ndim != 1:
+        raise ModelError(f"{name}: expected a 1-D list of numbers, got shape {a.shape}")
+    if a.size < min_size:
+        raise ModelError(f"{name}: expected at least {min_size} value(s), got {a.size}")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise ModelError(f"{name}[{bad[0]}] = {show(a[bad[0]])}: expected a finite number")
+    return a
+
+
+def ascending(a: np.ndarray, name: str) -> np.ndarray:
+    """``a`` if strictly increasing, reversed if strictly decreasing; anything else (a
+    repeated value, a change of direction) is refused: the neighbours of a grid point
+    must be its neighbours in value."""
+    if a.size < 2:
+        return a
+    d = np.diff(a)
+    if np.all(d > 0):
+        return a
+    if np.all(d < 0):
+        return a[::-1].copy()
+    i = int(np.flatnonzero(d <= 0)[0] if d[0] > 0 else np.flatnonzero(d >= 0)[0])
+    raise ModelError(f"{name}: expected a strictly increasing (or decreasing) grid; "
+                     f"{name}[{i}] = {show(a[i])} is followed by {show(a[i + 1])}")
+
+
+def speed_grid(values, name: str = "speeds", *, min_size: int = 1) -> np.ndarray:
+    """Speeds (as :func:`speeds`) forming a grid, returned ascending."""
+    v = speeds(values, name)
+    if v.size < min_size:
+        raise ModelError(f"{name}: expected at least {min_size} speeds, got {v.size}")
+    return ascending(v, name)
+
+
+def value_grid(values, name: str, *, min_size: int = 1) -> np.ndarray:
+    """Parameter values (SI) forming a grid, returned ascending, within the cap."""
+    a = real_array(values, name, min_size=min_size)
+    check_size(name, a.size, "parameter_values")
+    return ascending(a, name)
+
+
+def frequencies(values, name: str = "frequency_hz") -> np.ndarray:
+    """A grid of frequencies in Hz, each finite and > 0, returned ascending."""
+    f = real_array(values, name)
+    bad = np.flatnonzero(f <= 0)
+    if bad.size:
+        raise ModelError(f"{name}[{bad[0]}] = {show(f[bad[0]])}: frequencies must be > 0 Hz")
+    return ascending(f, name)
+
+
+def band(value, name: str = "band_hz") -> tuple:
+    """A frequency band (low, high) in Hz with 0 < low < high < ∞ (numbers in Hz or
+    strings such as '0.3 Hz')."""
+    if isinstance(value, (str, bytes)):
+        raise ModelError(f"{name} = {value!r}: expected (low, high) in Hz, e.g. (0.3, 30)")
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise ModelError(f"{name} = {value!r}: expected (low, high) in Hz, e.g. (0.3, 30)") from None
+    lo, hi = to_si(lo, "Hz", f"{name}[0]"), to_si(hi, "Hz", f"{name}[1]")
+    if not 0 < lo < hi:
+        raise ModelError(f"{name} = {value!r}: expected 0 < low < high (Hz); a reversed or "
+                         "zero-width band has no content")
+    return (lo, hi)
+
+
+def positive(value, name: str, unit: str) -> float:
+    """A finite quantity > 0 in ``unit`` (number in SI, pint quantity or string)."""
+    x = to_si(value, unit, name)
+    if not x > 0:
+        raise ModelError(f"{name} = {show(value)}: must be > 0 ({unit or 'dimensionless'})")
+    return x
+
+
+def count(value, name: str, *, minimum: int = 1) -> int:
+    """A whole number >= ``minimum`` (bools refused)."""
+    ok = isinstance(value, Integral) or (isinstance(value, Real) and float(value).is_integer())
+    if isinstance(value, (bool, np.bool_)) or not ok or int(value) < minimum:
+        raise ModelError(f"{name} = {show(value)}: expected a whole number >= {minimum}")
+    return int(value)
+
+
+def stability_status(model, speeds_m_s) -> tuple[np.ndarray, list]:
+    """Per speed: ``stable`` (max Re λ <= :data:`UNSTABLE_TOL`) and a status text,
+    ``"stable"`` or ``"unstable (ζ = -0.0123 at 0.934 Hz)"`` from the least-damped mode.
+
+    The one rule of every stationary-response analysis (ride, tracking, control power):
+    at an unstable speed the response to the rail grows without bound, so no number is
+    computed there and its status says why.
+    """
+    from .modes import modes
+    from .stability import spectral_abscissa
+    V = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
+    stable = spectral_abscissa(model, V) <= UNSTABLE_TOL
+    status = []
+    for v, ok in zip(V, stable):
+        if ok:
+            status.append("stable")
+        else:
+            m = modes(model, v)[0]
+            status.append(f"unstable (ζ = {m.damping_ratio:.3g} at {m.frequency_hz:.3g} Hz)")
+    return stable, status
+
+
+def nan_to_none(values) -> list:
+    """``values.tolist()`` with NaN as ``None`` (JSON ``null``: no number computed there)."""
+    a = np.asarray(values, dtype=float)
+    return np.where(np.isnan(a), None, a).tolist()
