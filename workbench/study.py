@@ -1,21 +1,25 @@
 """Study files (TOML): which vehicle, models, controllers, speeds, ride goals and report
 sections.  Errors name the file, the key path (``controllers[2].eps``) and what was
-expected; unknown keys are errors."""
+expected; unknown keys are errors; warnings (implausible parameters) name them too."""
 from __future__ import annotations
 
 import hashlib
 import json
 import tomllib
+import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import plants
-from plants import ModelError, ParameterError
+from plants import ParameterError
+from plants.loading import read_utf8
 from plants.units import speed_to_si
+
+from . import guards
 
 SECTIONS = ("stability", "root_locus", "map", "asd", "ride", "tracking", "curving", "power",
             "margins", "comparison", "replication")
-CONTROLLER_TYPES = ("none", "relative_steering", "passive_asymmetric", "gains")
 
 
 class StudyError(ValueError):
@@ -81,37 +85,62 @@ def _err(where, path, msg):
     return StudyError(f"{where}: {path}: {msg}")
 
 
+@contextmanager
+def _at(where, path):
+    """Errors (ValueError, TypeError) and warnings raised inside carry ``where: path:``."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            yield
+        except StudyError:
+            raise
+        except (ValueError, TypeError) as exc:
+            raise _err(where, path, str(exc)) from None
+    for w in caught:
+        warnings.warn(f"{where}: {path}: {w.message}", w.category, stacklevel=4)
+
+
 def _check_keys(table, allowed, where, path):
     if not isinstance(table, dict):
-        raise _err(where, path, f"expected a table, got {type(table).__name__}")
+        raise _err(where, path, f"expected a table, got {type(table).__name__} {table!r}")
     unknown = sorted(set(table) - set(allowed))
     if unknown:
         raise _err(where, f"{path}.{unknown[0]}" if path else unknown[0],
                    f"unknown key; expected one of {sorted(allowed)}")
 
 
+def _string(table, key, where, path, default=None):
+    value = table.get(key, default)
+    if value is not None and not (isinstance(value, str) and value.strip()):
+        raise _err(where, f"{path}.{key}", f"expected a non-empty string, got {value!r}")
+    return value
+
+
 def _vehicle(table, where, path, base=None):
     _check_keys(table, {"preset", "params", "overrides"}, where, path)
-    try:
-        if "params" in table:
-            if "preset" in table:
-                raise _err(where, path, "give either 'preset' (with 'overrides') or 'params', not both")
-            p = plants.params_from_mapping(table["params"], where=f"{path}.params")
-        else:
-            name = table.get("preset", None)
-            if name is None:
-                if base is None:
-                    raise _err(where, path, "expected 'preset' or 'params'")
-                p = base
-            else:
-                if name not in plants.PRESETS:
+    if "params" in table and "preset" in table:
+        raise _err(where, path, "give either 'preset' (with 'overrides') or 'params', not both")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            if "params" in table:
+                p = plants.params_from_mapping(table["params"], where=f"{path}.params")
+            elif "preset" in table:
+                name = table["preset"]
+                if not isinstance(name, str) or name not in plants.PRESETS:
                     raise _err(where, f"{path}.preset", f"unknown preset {name!r}; expected one of "
                                f"{sorted(plants.PRESETS)}")
                 p = plants.PRESETS[name]()
-        if "overrides" in table:
-            p = plants.params_from_mapping(table["overrides"], base=p, where=f"{path}.overrides")
-    except ParameterError as exc:
-        raise StudyError(f"{where}: {exc}") from None
+            elif base is None:
+                raise _err(where, path, "expected 'preset' or 'params'")
+            else:
+                p = base
+            if "overrides" in table:
+                p = plants.params_from_mapping(table["overrides"], base=p, where=f"{path}.overrides")
+        except ParameterError as exc:
+            raise StudyError(f"{where}: {exc}") from None
+    for w in caught:                              # the parameter's message names the field
+        warnings.warn(f"{where}: {path}: {w.message}", w.category, stacklevel=3)
     return p
 
 
@@ -121,111 +150,89 @@ def _speeds(values, where, path):
     out = []
     for i, v in enumerate(values):
         try:
-            s = speed_to_si(v)
+            out.append(speed_to_si(v, "speed"))
         except ParameterError as exc:
             raise _err(where, f"{path}[{i}]", str(exc)) from None
-        if not s > 0:
-            raise _err(where, f"{path}[{i}]", f"speed {v!r} must be > 0")
-        out.append(s)
     return tuple(out)
 
 
-def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | None = None) -> Study:
-    """Validate a study document (the TOML as a dict) and build its designs."""
-    import controllers as ctl
-    _check_keys(doc, {"study", "vehicle", "models", "controllers", "ride_goals"}, where, "")
+def _study_table(doc, where):
     st = doc.get("study", {})
     _check_keys(st, {"name", "title", "speeds", "speed_range", "sections"}, where, "study")
-    name = st.get("name", "study")
+    name = _string(st, "name", where, "study", "study")
+    title = _string(st, "title", where, "study", name)
     speeds = _speeds(st.get("speeds", ["100 mph"]), where, "study.speeds")
     rng = _speeds(st.get("speed_range", ["1 m/s", "150 m/s"]), where, "study.speed_range")
     if len(rng) != 2 or not rng[0] < rng[1]:
         raise _err(where, "study.speed_range", "expected [low, high] with low < high")
+    try:                                          # the critical-speed grid (0.25 m/s) must fit
+        guards.check_size(f"speed_range {rng[0]:g}–{rng[1]:g} m/s at 0.25 m/s",
+                          int((rng[1] - rng[0]) / 0.25) + 1, "speed_grid")
+    except ValueError as exc:
+        raise _err(where, "study.speed_range", str(exc)) from None
     sections = st.get("sections", [s for s in SECTIONS if s != "replication"])
+    if not isinstance(sections, list):
+        raise _err(where, "study.sections", f"expected a list of section names from {list(SECTIONS)}")
     for i, s in enumerate(sections):
         if s not in SECTIONS:
             raise _err(where, f"study.sections[{i}]", f"unknown section {s!r}; expected {list(SECTIONS)}")
+    return name, title, speeds, rng, tuple(sections)
+
+
+def _tables(doc, key, default, where):
+    val = doc.get(key, default)
+    if not isinstance(val, list) or not val:
+        raise _err(where, key, "expected a non-empty array of tables")
+    return val
+
+
+def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | None = None) -> Study:
+    """Validate a study document (the TOML as a dict) and build its designs.
+
+    Omitted keys take these defaults: speeds ['100 mph'], speed_range 1–150 m/s, every
+    section but 'replication', the thesis baseline, one RC-LMO model and one 'none'
+    controller.  An empty document and a study with no designs are errors.
+    """
+    from .study_designs import model_designs
+    _check_keys(doc, {"study", "vehicle", "models", "controllers", "ride_goals"}, where, "")
+    if not doc:
+        raise StudyError(f"{where}: the study file is empty (no [study], [vehicle], [[models]] or "
+                         "[[controllers]]); run without a study file for the embedded default study, "
+                         "or start from examples/default_study.toml")
+    name, title, speeds, rng, sections = _study_table(doc, where)
     base = _vehicle(doc.get("vehicle", {"preset": "thesis_baseline"}), where, "vehicle")
-    models = doc.get("models", [{"carbody": "lmo", "truck": "rc"}])
-    ctrls = doc.get("controllers", [{"type": "none"}])
-    for key, val in (("models", models), ("controllers", ctrls)):
-        if not isinstance(val, list) or not val:
-            raise _err(where, key, "expected a non-empty array of tables")
-    designs = []
-    for i, m in enumerate(models):
-        path = f"models[{i}]"
-        _check_keys(m, {"carbody", "truck", "yaw_secondary", "vehicle", "name"}, where, path)
-        for key, allowed in (("carbody", plants.CARBODIES), ("truck", plants.TRUCKS),
-                             ("yaw_secondary", plants.YAW_SECONDARIES)):
-            if key in m and m[key] not in allowed:
-                raise _err(where, f"{path}.{key}", f"{m[key]!r}: expected one of {list(allowed)}")
-        mp = _vehicle(m["vehicle"], where, f"{path}.vehicle", base) if "vehicle" in m else base
-        for j, c in enumerate(ctrls):
-            cpath = f"controllers[{j}]"
-            _check_keys(c, {"type", "eps", "sigma_k", "sigma_b", "l_k", "l_b", "K_b0", "gains",
-                            "trucks", "vehicle", "name"}, where, cpath)
-            kind = c.get("type", "none")
-            if kind not in CONTROLLER_TYPES:
-                raise _err(where, f"{cpath}.type", f"{kind!r}: expected one of {list(CONTROLLER_TYPES)}")
-            truck = m.get("truck", "rc")
-            if truck not in c.get("trucks", list(plants.TRUCKS)):
-                continue
-            p = _vehicle(c["vehicle"], where, f"{cpath}.vehicle", mp) if "vehicle" in c else mp
-            gains, gp, gv, label = None, None, None, "passive"
-            try:
-                if kind == "relative_steering":
-                    eps = c.get("eps")
-                    if not (isinstance(eps, list) and len(eps) == 3
-                            and all(isinstance(x, (int, float)) for x in eps)):
-                        raise _err(where, f"{cpath}.eps", f"expected three numbers [ε1, ε2, ε3], got {eps!r}")
-                    gains = ctl.relative_steering(p, eps)
-                    gp, gv = "eps1", float(eps[0])
-                    label = f"steering ε=({', '.join(f'{x:g}' for x in eps)})"
-                elif kind == "passive_asymmetric":
-                    for key in ("sigma_k", "sigma_b"):
-                        if not isinstance(c.get(key), (int, float)):
-                            raise _err(where, f"{cpath}.{key}", f"expected a number, got {c.get(key)!r}")
-                    p, gains = ctl.passive_asymmetric(p, float(c["sigma_k"]), float(c["sigma_b"]),
-                                                      l_k=c.get("l_k"), l_b=c.get("l_b"),
-                                                      K_b0=c.get("K_b0"))
-                    label = f"asymmetric κ=({c['sigma_k']:g}, {c['sigma_b']:g})"
-                elif kind == "gains":
-                    gains = ctl.GeneralGains(c.get("gains", {}))
-                    label = "gains " + ", ".join(f"{k}={v:g}" for k, v in gains.nonzero().items())
-            except ModelError as exc:
-                raise _err(where, cpath, str(exc)) from None
-            fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
-                       yaw_secondary=m.get("yaw_secondary", "parallel"), gains=gains)
-            try:
-                plants.assemble(**fam)
-            except ModelError as exc:
-                raise _err(where, path, str(exc)) from None
-            mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
-                                      + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
-            designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv))
+    models = _tables(doc, "models", [{"carbody": "lmo", "truck": "rc"}], where)
+    ctrls = _tables(doc, "controllers", [{"type": "none"}], where)
+    designs = model_designs(models, ctrls, base, where)
+    goals = _ride_goals(doc.get("ride_goals", []), where, base_dir)
+    return Study(name, title, speeds, rng, sections, designs, goals, doc, where)
+
+
+def _ride_goals(tables, where, base_dir):
+    from .ride_goals import load_ride_goal
+    if not isinstance(tables, list):
+        raise _err(where, "ride_goals", "expected an array of tables [[ride_goals]] with 'file'")
     goals = []
-    from .ride import load_ride_goal
-    for i, g in enumerate(doc.get("ride_goals", [])):
+    for i, g in enumerate(tables):
         _check_keys(g, {"file"}, where, f"ride_goals[{i}]")
-        path = Path(g.get("file", ""))
+        if not isinstance(g.get("file"), str) or not g["file"].strip():
+            raise _err(where, f"ride_goals[{i}].file", f"expected a file name, got {g.get('file')!r}")
+        path = Path(g["file"])
         if base_dir is not None and not path.is_absolute():
             path = base_dir / path
-        try:
+        with _at(where, f"ride_goals[{i}].file"):
             goals.append(load_ride_goal(path))
-        except ModelError as exc:
-            raise _err(where, f"ride_goals[{i}].file", str(exc)) from None
-    return Study(name, st.get("title", name), speeds, rng, tuple(sections), designs, goals, doc, where)
+    return goals
 
 
 def load_study(path=None) -> Study:
-    """Read a study TOML file, or the embedded default when ``path`` is None."""
+    """Read a study TOML file (UTF-8), or the embedded default when ``path`` is None."""
     if path is None:
         return parse_study(DEFAULT_STUDY)
     path = Path(path)
-    if not path.exists():
-        raise StudyError(f"{path}: no such study file")
+    text = read_utf8(path, StudyError, "study file")
     try:
-        doc = tomllib.loads(path.read_text())
+        doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise StudyError(f"{path}: not valid TOML ({exc})") from None
     return parse_study(doc, str(path), path.parent)

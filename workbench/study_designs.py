@@ -1,0 +1,138 @@
+"""The designs of a study: every model × controller table, validated key by key
+(errors name the file and the key path, e.g. ``controllers[1].gains.D1``)."""
+from __future__ import annotations
+
+from numbers import Real
+
+import plants
+from plants import ParameterError
+from plants.control_law import GAIN_NAMES, GAIN_UNITS
+from plants.units import to_si
+
+from .study import Design, StudyError, _at, _check_keys, _err, _string, _vehicle
+
+#: Keys each controller type takes besides type, trucks, vehicle and name; (required).
+CONTROLLER_KEYS = {
+    "none": ((), ()),
+    "relative_steering": (("eps",), ("eps",)),
+    "passive_asymmetric": (("sigma_k", "sigma_b", "l_k", "l_b", "K_b0"), ("sigma_k", "sigma_b")),
+    "gains": (("gains",), ("gains",)),
+}
+COMMON_KEYS = ("type", "trucks", "vehicle", "name")
+MODEL_KEYS = ("carbody", "truck", "yaw_secondary", "vehicle", "name")
+
+
+def _number(c, key, where, path):
+    v = c[key]
+    if isinstance(v, bool) or not isinstance(v, Real):
+        raise _err(where, f"{path}.{key}", f"expected a number, got {v!r}")
+    return float(v)
+
+
+def _controller(c, where, path):
+    """Check one [[controllers]] table; returns (type, trucks, parsed values)."""
+    if not isinstance(c, dict):
+        raise _err(where, path, f"expected a table, got {type(c).__name__} {c!r}")
+    kind = c.get("type", "none")
+    if kind not in CONTROLLER_KEYS:
+        raise _err(where, f"{path}.type", f"{kind!r}: expected one of {list(CONTROLLER_KEYS)}")
+    own, required = CONTROLLER_KEYS[kind]
+    for key in c:
+        if key not in COMMON_KEYS and key not in own:
+            allowed = sorted(set(COMMON_KEYS) | set(own))
+            raise _err(where, f"{path}.{key}", f"not a key of a {kind!r} controller; expected one of {allowed}")
+    for key in required:
+        if key not in c:
+            raise _err(where, f"{path}.{key}", f"missing; a {kind!r} controller needs {list(required)}")
+    _string(c, "name", where, path)
+    trucks = c.get("trucks", list(plants.TRUCKS))
+    if not isinstance(trucks, list) or not trucks:
+        raise _err(where, f"{path}.trucks", f"expected a non-empty list of truck names from "
+                   f"{list(plants.TRUCKS)}, got {trucks!r}")
+    for k, t in enumerate(trucks):
+        if t not in plants.TRUCKS:
+            raise _err(where, f"{path}.trucks[{k}]", f"unknown truck {t!r}; expected one of {list(plants.TRUCKS)}")
+    values = {}
+    if kind == "relative_steering":
+        from controllers.steering import eps_triple
+        with _at(where, f"{path}.eps"):
+            values["eps"] = eps_triple(c["eps"], "eps")
+    elif kind == "passive_asymmetric":
+        for key in ("sigma_k", "sigma_b"):
+            values[key] = _number(c, key, where, path)
+        for key, unit in (("l_k", "m"), ("l_b", "m"), ("K_b0", "N*m")):
+            if key in c:
+                try:
+                    values[key] = to_si(c[key], unit, f"{path}.{key}")
+                except ParameterError as exc:
+                    raise StudyError(f"{where}: {exc}") from None
+    elif kind == "gains":
+        g = c["gains"]
+        if not isinstance(g, dict) or not g:
+            raise _err(where, f"{path}.gains", f"expected a table of gains, e.g. {{ D1 = \"1e6 N\" }}, got {g!r}")
+        values["gains"] = {}
+        for name, v in g.items():
+            if name not in GAIN_NAMES:
+                raise _err(where, f"{path}.gains.{name}", "unknown gain; expected D1…D18 (Eqs. 6.2.1–6.2.2)")
+            try:
+                values["gains"][name] = to_si(v, GAIN_UNITS[name], f"{path}.gains.{name}")
+            except ParameterError as exc:
+                raise StudyError(f"{where}: {exc}") from None
+    return kind, trucks, values
+
+
+def _build(kind, values, p):
+    """(params, gains, root-locus parameter, its value, label) of a controller on params p."""
+    import controllers as ctl
+    if kind == "relative_steering":
+        eps = values["eps"]
+        return (p, ctl.relative_steering(p, eps), "eps1", eps[0],
+                f"steering ε=({', '.join(f'{x:g}' for x in eps)})")
+    if kind == "passive_asymmetric":
+        sk, sb = values["sigma_k"], values["sigma_b"]
+        p, gains = ctl.passive_asymmetric(p, sk, sb, l_k=values.get("l_k"), l_b=values.get("l_b"),
+                                          K_b0=values.get("K_b0"))
+        return p, gains, None, None, f"asymmetric κ=({sk:g}, {sb:g})"
+    if kind == "gains":
+        gains = ctl.GeneralGains(values["gains"])
+        return p, gains, None, None, "gains " + ", ".join(f"{k}={v:g}" for k, v in gains.nonzero().items())
+    return p, None, None, None, "passive"
+
+
+def _model(m, where, path, base):
+    _check_keys(m, MODEL_KEYS, where, path)
+    for key, allowed in (("carbody", plants.CARBODIES), ("truck", plants.TRUCKS),
+                         ("yaw_secondary", plants.YAW_SECONDARIES)):
+        if key in m and m[key] not in allowed:
+            raise _err(where, f"{path}.{key}", f"{m[key]!r}: expected one of {list(allowed)}")
+    _string(m, "name", where, path)
+    return _vehicle(m["vehicle"], where, f"{path}.vehicle", base) if "vehicle" in m else base
+
+
+def model_designs(models, ctrls, base, where) -> list:
+    """Every model × controller whose ``trucks`` include the model's truck."""
+    specs = [_controller(c, where, f"controllers[{j}]") for j, c in enumerate(ctrls)]
+    designs = []
+    for i, m in enumerate(models):
+        path = f"models[{i}]"
+        mp = _model(m, where, path, base)
+        truck = m.get("truck", "rc")
+        for j, (c, (kind, trucks, values)) in enumerate(zip(ctrls, specs)):
+            cpath = f"controllers[{j}]"
+            if truck not in trucks:
+                continue
+            p = _vehicle(c["vehicle"], where, f"{cpath}.vehicle", mp) if "vehicle" in c else mp
+            with _at(where, cpath):
+                p, gains, gp, gv, label = _build(kind, values, p)
+            fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
+                       yaw_secondary=m.get("yaw_secondary", "parallel"), gains=gains)
+            with _at(where, path):
+                plants.assemble(**fam)
+            mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
+                                      + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
+            designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv))
+    if not designs:
+        used = sorted({m.get("truck", "rc") for m in models})
+        raise StudyError(f"{where}: controllers: the study has no designs: no controller's 'trucks' "
+                         f"includes a model's truck (the models use {used})")
+    return designs
