@@ -1,81 +1,252 @@
-"""Reports: byte-identical Markdown, valid PNGs, safe writing, --force, default study."""
+"""Reports: the numbers a reader sees (against the thesis and physics), the best-value
+marker, the unstable wording, byte-identical Markdown, and safe writing: --force replaces
+only a report railwb wrote, interrupts leave nothing behind."""
+import json
+import os
 import re
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
 
 from workbench.cli import main
-from workbench.report import ReportExistsError, write_report
-from workbench.report import render
+from workbench.report import MARKER, ReportExistsError, ReportPathError, render, write_report
 from workbench.study import load_study
+from conftest import FT
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 PNG = b"\x89PNG\r\n\x1a\n"
+TINY = """[study]
+name = "tiny"
+title = "Tiny study (writer tests)"
+speeds = ["100 mph"]
+speed_range = ["1 m/s", "120 m/s"]
+sections = ["stability", "comparison"]
+"""
 
 
 @pytest.fixture(scope="module")
-def small_study():
-    return load_study(EXAMPLES / "steering_gains_study.toml")
+def default_report(tmp_path_factory):
+    """The README's main job: railwb report on the embedded default study (written once)."""
+    out = tmp_path_factory.mktemp("default") / "report"
+    assert main(["report", "-o", str(out), "--no-progress"]) == 0
+    return out
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    p = tmp_path / "tiny.toml"
+    p.write_text(TINY)
+    return p
 
 
 def _links(md):
     return re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
 
 
-def test_report_is_deterministic_and_complete(tmp_path, small_study):
-    a = write_report(small_study, tmp_path / "a")
-    b = write_report(small_study, tmp_path / "b")
-    ma, mb = (a / "report.md").read_bytes(), (b / "report.md").read_bytes()
-    assert ma == mb
-    md = ma.decode()
-    links = _links(md)
-    assert links
-    for rel in links:
-        data = (a / rel).read_bytes()
-        assert data.startswith(PNG) and len(data) > 1000
-    assert small_study.digest in md and "Provenance" in md and "Comparison of designs" in md
-    assert "**" in md                                            # best values marked
-    for section in ("Critical speeds", "Ride quality", "Loop margins", "Tracking, curving"):
-        assert section in md
+def _table_after(md, heading):
+    """Rows (lists of cell strings) of the first table after the line ``heading``."""
+    lines = md[md.index(heading + "\n"):].splitlines()[1:]
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
+    rows = []
+    for ln in lines[start:]:
+        if not ln.startswith("|"):
+            break
+        rows.append([c.strip() for c in ln.strip("|").split("|")])
+    return rows[0], [r for r in rows[2:]]
 
 
-def test_existing_report_needs_force(tmp_path, small_study, capsys):
-    out = tmp_path / "r"
-    out.mkdir()
-    (out / "keep.txt").write_text("old")
-    with pytest.raises(ReportExistsError):
-        write_report(small_study, out)
-    assert (out / "keep.txt").exists()
-    code = main(["report", str(EXAMPLES / "steering_gains_study.toml"), "-o", str(out)])
-    assert code == 2 and "--force" in capsys.readouterr().err
-    code = main(["report", str(EXAMPLES / "steering_gains_study.toml"), "-o", str(out), "--force"])
-    assert code == 0 and (out / "report.md").exists() and not (out / "keep.txt").exists()
+def _section(md, design):
+    start = md.index(f"## {design}\n")
+    nxt = md.find("\n## ", start + 1)
+    return md[start:nxt if nxt > 0 else None]
 
 
-def test_interrupted_write_leaves_nothing(tmp_path, small_study, monkeypatch):
-    calls = {"n": 0}
-    real = render._figures
-
-    def boom(*a, **k):
-        calls["n"] += 1
-        if calls["n"] == 2:
-            raise KeyboardInterrupt
-        return real(*a, **k)
-
-    monkeypatch.setattr(render, "_figures", boom)
-    with pytest.raises(KeyboardInterrupt):
-        write_report(small_study, tmp_path / "r")
-    assert list(tmp_path.iterdir()) == []                     # no report, no temp dir
-
-
-def test_default_study_report(tmp_path, capsys):
-    """The README's main job: railwb report on the embedded default study."""
-    code = main(["report", "-o", str(tmp_path / "report")])
-    assert code == 0
-    md = (tmp_path / "report" / "report.md").read_text()
+# -- what the reader sees -----------------------------------------------------------------
+def test_default_report_numbers_against_the_thesis(default_report):
+    md = (default_report / "report.md").read_text()
     for name in ("RC-LMO, passive", "RC-RPB, steering ε=(1, 1, 1)", "RIW-RPB, passive",
                  "RC-LMO, asymmetric κ=(0.25, 0.5)"):
         assert f"## {name}" in md
     assert md.count("### 100 mph") == 1 and "### 200 mph" in md
+    lmo = _section(md, "RC-LMO, passive")
+    head, rows = _table_after(lmo, "### Critical speeds (1–150 m/s; stable at the low end: yes)")
+    assert head[:4] == ["V [m/s]", "V [ft/s]", "V [mph]", "stability"]
+    v, vft, vmph, way = rows[0][:4]
+    assert way == "loses" and float(vft) == pytest.approx(294, rel=0.02)            # §4.1
+    assert float(v) / FT == pytest.approx(float(vft), rel=1e-3)                    # table rounding
+    assert float(v) * 3600 / 1609.344 == pytest.approx(float(vmph), rel=1e-3)
+    head, rows = _table_after(lmo, "### Ride quality")
+    assert head[1] == "ASD peak 0.3–5 Hz [Hz]" and rows[0][0] == "100"
+    assert 0.9 <= float(rows[0][1]) <= 1.0                                          # §4.2, Fig. 4-3
+    assert rows[0][5] == "not uncomfortable"                                        # a_w < 0.315 m/s²
+    assert float(rows[0][4]) < 0.315
+    head, rows = _table_after(lmo, "### Tracking, curving and control power")
+    assert head[1] == "RMS tracking error [in]"
+    assert float(rows[0][1]) == pytest.approx(0.14, rel=0.05)                       # §4.4
+    assert rows[0][3] == "0"                                                        # passive: no power
+    steer = _section(md, "RC-LMO, steering ε=(1, 0, 0)")
+    _, rows = _table_after(steer, "### Tracking, curving and control power")
+    assert 0 < float(rows[0][3]) <= 0.6                                             # §7.5, Fig. 7-8 (hp)
     for rel in _links(md):
-        assert (tmp_path / "report" / rel).read_bytes().startswith(PNG)
+        data = (default_report / rel).read_bytes()
+        assert data.startswith(PNG) and len(data) > 1000
+
+
+def test_unstable_speed_shows_its_status_not_numbers(default_report):
+    """RC-RPB passive loses stability at 280 ft/s (§9.2) = 85 m/s < 200 mph: its 200 mph
+    rows carry the status with the (negative) damping ratio and no numbers."""
+    md = (default_report / "report.md").read_text()
+    rpb = _section(md, "RC-RPB, passive")
+    for heading in ("### Ride quality", "### Tracking, curving and control power"):
+        _, rows = _table_after(rpb, heading)
+        row = next(r for r in rows if r[0] == "200")
+        assert re.fullmatch(r"unstable \(ζ = -0\.\d+ at 1\.\d+ Hz\)", row[1]), row
+        assert "uncomfortable" not in " ".join(row) and not re.search(r"\d\.\d+e", " ".join(row))
+    data = json.loads((default_report / "numbers.json").read_text())
+    r = next(d for d in data if d["name"] == "RC-RPB, passive")["speeds"][2]
+    assert r["stable"] is False and r["status"].startswith("unstable (ζ = -") and "rms_g" not in r
+
+
+def test_best_marker_is_the_lowest_stable_value(default_report):
+    """Bold = the lowest value in its column among stable designs (ties all bold); the
+    power column's best is 0 hp, the passive designs (no actuator does work)."""
+    md = (default_report / "report.md").read_text()
+    cmp_ = md[md.index("## Comparison of designs"):md.index("\n## ", md.index("## Comparison of designs") + 1)]
+    for speed in ("### 100 mph (44.7 m/s)", "### 150 mph (67.06 m/s)", "### 200 mph (89.41 m/s)"):
+        head, rows = _table_after(cmp_, speed)
+        stable = [r for r in rows if r[1] == "yes"]
+        assert stable and all(r[3] == "—" for r in rows if r[1] == "**no**")
+        for col in range(3, len(head)):
+            vals = [float(r[col].strip("*")) for r in stable]
+            bold = [float(r[col].strip("*")) for r in stable if r[col].startswith("**")]
+            assert bold and set(bold) == {min(vals)}, (speed, head[col])
+            assert [r[col].startswith("**") for r in stable] == [float(r[col].strip("*")) == min(vals) for r in stable]
+        power = [r for r in stable if r[-1] == "**0**"]
+        assert {r[0].split(", ")[1] for r in power} == {"passive"}
+
+
+def test_report_is_deterministic_and_carries_its_marker(tmp_path, tiny):
+    a = write_report(load_study(tiny), tmp_path / "a")
+    b = write_report(load_study(tiny), tmp_path / "b")
+    assert (a / "report.md").read_bytes() == (b / "report.md").read_bytes()
+    manifest = json.loads((a / MARKER).read_text())
+    on_disk = sorted(p.relative_to(a).as_posix() for p in a.rglob("*") if p.is_file() and p.name != MARKER)
+    assert manifest["files"] == on_disk and "report.md" in on_disk
+    assert load_study(tiny).digest in (a / "report.md").read_text()
+
+
+# -- --force replaces only a report railwb wrote ---------------------------------------------
+def _cli_report(tiny, out, *extra):
+    return main(["report", str(tiny), "-o", str(out), "--no-progress", *extra])
+
+
+def _one_error_line(capsys):
+    err = capsys.readouterr().err
+    assert err.startswith("railwb: error: -o/--output ") and len(err.strip().splitlines()) == 1, err
+    return err
+
+
+def test_force_refuses_a_directory_that_is_not_a_report(tmp_path, tiny, capsys):
+    """The bug: --force deleted every file of the target. Now: refused, exit 2, kept."""
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "keep.txt").write_text("old")
+    with pytest.raises(ReportExistsError, match=r"r: already exists \(use --force"):
+        write_report(load_study(tiny), out)
+    assert _cli_report(tiny, out) == 2 and "--force" in _one_error_line(capsys)
+    assert _cli_report(tiny, out, "--force") == 2
+    assert f"no {MARKER} marker, so it is not a report written by railwb" in _one_error_line(capsys)
+    assert (out / "keep.txt").read_text() == "old" and sorted(os.listdir(tmp_path)) == ["r", "tiny.toml"]
+
+
+def test_force_refuses_the_working_directory_and_its_parents(tmp_path, tiny, capsys, monkeypatch):
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "notes.txt").write_text("mine")
+    monkeypatch.chdir(work)
+    for target in (".", "..", str(work), "", "sub/.."):
+        assert _cli_report(tiny, target, "--force") == 2
+        assert "is the working directory or one of its parents" in _one_error_line(capsys)
+    assert (work / "notes.txt").read_text() == "mine" and sorted(os.listdir(work)) == ["notes.txt"]
+
+
+def test_force_refuses_a_symlink_files_and_foreign_content(tmp_path, tiny, capsys):
+    real = tmp_path / "real"
+    assert _cli_report(tiny, real) == 0                          # a genuine report ...
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    assert _cli_report(tiny, link, "--force") == 2               # ... is not replaced through a link
+    assert "is a symbolic link" in _one_error_line(capsys)
+    assert (real / "report.md").exists() and link.is_symlink()
+    (real / "notes.txt").write_text("mine")                      # a report with the user's file in it
+    assert _cli_report(tiny, real, "--force") == 2
+    assert "it holds 'notes.txt', which railwb did not write" in _one_error_line(capsys)
+    assert (real / "notes.txt").exists()
+    f = tmp_path / "file.md"
+    f.write_text("x")
+    assert _cli_report(tiny, f, "--force") == 2
+    assert "exists and is not a directory" in _one_error_line(capsys)
+    assert f.read_text() == "x"
+    assert sorted(os.listdir(tmp_path)) == ["file.md", "link", "real", "tiny.toml"]    # no .old-/.tmp- left
+
+
+def test_force_replaces_a_report_with_the_users_umask(tmp_path, tiny):
+    out = tmp_path / "r"
+    old = os.umask(0o027)
+    try:
+        assert _cli_report(tiny, out) == 0
+        first = (out / "report.md").read_bytes()
+        assert _cli_report(tiny, out, "--force") == 0
+    finally:
+        os.umask(old)
+    assert (out / "report.md").read_bytes() == first
+    assert (out.stat().st_mode & 0o777) == 0o750 and ((out / "report.md").stat().st_mode & 0o777) == 0o640
+    assert sorted(os.listdir(tmp_path)) == ["r", "tiny.toml"]
+
+
+def test_unwritable_output_names_the_option(tmp_path, tiny, capsys):
+    (tmp_path / "afile").write_text("x")
+    assert _cli_report(tiny, tmp_path / "afile" / "report") == 2
+    assert "cannot write a report there" in _one_error_line(capsys)
+    with pytest.raises(ReportPathError, match=r"cannot write a report there \(.*afile is a file, not a directory\)"):
+        write_report(load_study(tiny), tmp_path / "afile" / "report")
+
+
+# -- interrupts ------------------------------------------------------------------------------
+def test_interrupted_write_leaves_nothing(tmp_path, tiny, monkeypatch, capsys):
+    """Ctrl-C while a design is being drawn (the temporary directory holds a partial
+    report): nothing is left; through the command line, one line and status 130."""
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(render, "_figures", boom)
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        write_report(load_study(tiny), out)
+    assert sorted(os.listdir(tmp_path)) == ["tiny.toml"]        # no report, no temp dir
+    assert _cli_report(tiny, out) == 130
+    assert capsys.readouterr().err == "railwb: interrupted (SIGINT)\n"
+    assert sorted(os.listdir(tmp_path)) == ["tiny.toml"]
+
+
+@pytest.mark.parametrize("sig,status,words", [(signal.SIGTERM, 143, "terminated (SIGTERM)"),
+                                               (signal.SIGINT, 130, "interrupted (SIGINT)")])
+def test_signal_during_a_report_ends_with_one_line_and_leaves_nothing(tmp_path, sig, status, words):
+    """A real process: the signal arrives while the report is being computed (its
+    temporary directory exists); the run ends with one line, status 128 + signal, and
+    neither the report nor the temporary directory is left."""
+    proc = subprocess.Popen([sys.executable, "-m", "workbench", "report", "-o", "out", "--no-progress"],
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not list(tmp_path.glob(".out.tmp-*")) and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    assert list(tmp_path.glob(".out.tmp-*")), "the report did not start"
+    time.sleep(0.3)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == status and err == f"railwb: {words}\n"
+    assert list(tmp_path.iterdir()) == []

@@ -1,5 +1,5 @@
 """Markdown reports (the only layer that draws, through workbench.plotting)."""
 from .render import write_report
-from .writer import ReportExistsError, staged_directory
+from .writer import MARKER, ReportExistsError, ReportPathError, staged_directory
 
-__all__ = ["ReportExistsError", "staged_directory", "write_report"]
+__all__ = ["MARKER", "ReportExistsError", "ReportPathError", "staged_directory", "write_report"]
