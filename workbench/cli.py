@@ -1,17 +1,22 @@
 """``railwb``: the workbench's command line.
 
 Subcommands: report, stability, asd, sweep, margins, presets (``railwb SUB --help``).
-Bad input exits with status 2 and one line on stderr; ``--debug`` shows the traceback.
+Bad input exits with status 2 and one line on stderr; ``--debug`` (anywhere on the line)
+shows the traceback.  Ctrl-C and SIGTERM end with one line and status 130 / 143.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+import traceback
 
 import numpy as np
 
-MPH = 0.44704
+from plants.units import MPH
+
+from . import cli_support as cs
+from . import guards
 
 
 def _study(args):
@@ -43,104 +48,128 @@ def _emit(args, data, text):
 
 
 def cmd_report(args):
-    from .report import write_report
+    from .report import ReportPathError, write_report
     study = _study(args)
-    out = write_report(study, args.output, force=args.force, progress=False if args.no_progress else None,
-                       timestamp=args.timestamp)
+    try:
+        out = write_report(study, args.output, force=args.force,
+                           progress=False if args.no_progress else None, timestamp=args.timestamp)
+    except ReportPathError as exc:
+        raise ReportPathError(f"-o/--output {exc}") from None
     name = "replication.md" if "replication" in study.sections else "report.md"
     print(f"wrote {out}/{name}")
 
 
 def cmd_stability(args):
+    from .family import as_model
     from .modes import modes
     from .stability import critical_speeds
     study = _study(args)
     data, lines = [], []
     for d in _designs(study, args.design):
-        cs = critical_speeds(d.family, study.speed_range)
-        rows = []
-        for v in study.speeds:
-            from .family import as_model
-            m = modes(as_model(d.family), v)[0]
-            rows.append({"speed_m_s": v, "least_damped": m.to_dict()})
-        data.append({"design": d.name, "critical_speeds": cs.to_dict(), "speeds": rows})
+        model = as_model(d.family)
+        crit = critical_speeds(model, study.speed_range)
+        stable, status = guards.stability_status(model, study.speeds)
+        rows = [{"speed_m_s": v, "stable": bool(ok), "status": st, "least_damped": modes(model, v)[0].to_dict()}
+                for v, ok, st in zip(study.speeds, stable, status)]
+        data.append({"design": d.name, "critical_speeds": crit.to_dict(), "speeds": rows})
         lines.append(f"{d.name}:")
-        if not cs.crossings:
-            lines.append(f"  no stability change in {cs.speed_range[0]:g}–{cs.speed_range[1]:g} m/s"
-                         + ("" if cs.stable_at_start else " (unstable throughout)"))
-        for c in cs.crossings:
+        if not crit.crossings:
+            lines.append(f"  no stability change in {crit.speed_range[0]:g}–{crit.speed_range[1]:g} m/s"
+                         + (" (stable throughout)" if crit.stable_at_start else " (unstable throughout)"))
+        for c in crit.crossings:
             lines.append(f"  {c.direction} stability at {c.speed_m_s:.2f} m/s ({c.speed_ft_s:.1f} ft/s, "
-                         f"{c.speed_mph:.1f} mph): {c.mode.label}, {c.mode.frequency_hz:.3f} Hz")
+                         f"{c.speed_mph:.1f} mph): {c.mode.label}, {c.mode.frequency_hz:.4g} Hz")
         for r in rows:
             m = r["least_damped"]
-            lines.append(f"  {r['speed_m_s'] / MPH:.0f} mph: least damped {m['frequency_hz']:.3f} Hz, "
-                         f"ζ = {m['damping_ratio']:.4f} ({m['label']})")
+            lines.append(f"  {r['speed_m_s'] / MPH:.0f} mph: {'stable' if r['stable'] else 'unstable'}; "
+                         f"least damped {m['frequency_hz']:.3f} Hz, ζ = {m['damping_ratio']:.4f} ({m['label']})")
     _emit(args, data, "\n".join(lines))
 
 
 def cmd_asd(args):
+    from plants import ModelError
+    from .family import as_model
+    from .response import output_rows
     from .ride import acceleration_psd, ride_indices
     study = _study(args)
+    if not args.fmin < args.fmax:
+        raise ValueError(f"--fmin {args.fmin:g} Hz / --fmax {args.fmax:g} Hz: expected --fmin below --fmax")
+    guards.check_size(f"asd -n {args.n} frequencies × {len(study.speeds)} speeds", args.n * len(study.speeds),
+                      "response_points")
     f = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.n)
     data, lines = [], []
     for d in _designs(study, args.design):
-        from .family import as_model
         model = as_model(d.family)
         loc = args.location or ("a_c" if model.config["carbody"] == "lmo" else "a_c2")
+        loc = float(loc) if cs.is_number(loc) else loc            # a carbody position ρ
+        try:
+            ok = output_rows(model, loc).unit == "m/s**2"
+        except ModelError:
+            ok = False
+        if not ok:
+            raise ModelError(f"--location {args.location!r}: expected an acceleration output of design "
+                             f"{d.name!r}, one of {[o for o in model.outputs if o.startswith('a_c')]}, "
+                             "or a carbody position rho (a number, ±1 at the trucks)")
         asd = acceleration_psd(model, f, study.speeds, location=loc)
-        ri = ride_indices(asd, band_hz=(max(0.3, args.fmin), min(30.0, args.fmax)),
-                          iso_band_hz=(max(0.5, args.fmin), min(80.0, args.fmax)))
+        ri = ride_indices(asd)                        # own grid: fixed bands, whatever --fmin/--fmax
         fp, pp = asd.peak((0.3, 5.0))
         entry = {"design": d.name, "location": loc, "speeds_m_s": list(study.speeds),
-                 "peak_hz": fp.tolist(), "peak_g2_per_hz": pp.tolist(), "ride": ri.to_dict()}
+                 "status": list(asd.status), "peak_hz": guards.nan_to_none(fp),
+                 "peak_g2_per_hz": guards.nan_to_none(pp), "ride": ri.to_dict()}
         if args.full:
             entry["asd"] = asd.to_dict()
         data.append(entry)
         lines.append(f"{d.name} (ASD at {loc}):")
         for i, v in enumerate(study.speeds):
+            if not asd.stable[i]:
+                lines.append(f"  {v / MPH:.0f} mph: {asd.status[i]}: no ASD or ride indices")
+                continue
             lines.append(f"  {v / MPH:.0f} mph: peak {fp[i]:.3f} Hz, {pp[i]:.3e} g²/Hz; RMS {ri.rms_g[i]:.4f} g;"
                          f" ISO a_w {ri.iso_awd_m_s2[i]:.3f} m/s² ({ri.iso_comfort[i]}); W_z {ri.sperling_wz[i]:.2f}")
     _emit(args, data, "\n".join(lines))
 
 
-def _range(text, name):
-    try:
-        lo, hi, n = (float(x) for x in text.split(":"))
-        if not (n >= 2 and n == int(n)):
-            raise ValueError
-        return np.linspace(lo, hi, int(n))
-    except ValueError:
-        raise ValueError(f"{name} {text!r}: expected LOW:HIGH:COUNT, e.g. 0:11:56") from None
+def _param_unit(param, option="--param"):
+    """SI unit of a sweep parameter, for the text output (unknown parameter: error)."""
+    from plants.control_law import GAIN_UNITS
+    from plants.params import field_names, field_units
+    from .sweep import EPS
+    if param in field_names():
+        return field_units()[param] or "(dimensionless)"
+    if param in GAIN_UNITS:
+        return GAIN_UNITS[param]
+    if param in EPS:
+        return "(dimensionless)"
+    raise ValueError(f"{option} {param!r}: expected a VehicleParams field {field_names()}, a gain "
+                     "D1…D18 or eps1/eps2/eps3")
 
 
 def cmd_sweep(args):
     from .maps import stability_map
     study = _study(args)
-    values = _range(args.values, "--values")
+    p_unit = _param_unit(args.param)
+    values = cs.grid(args.values, "--values")
     if args.param2:
+        unit = _param_unit(args.param2, "--param2")
         if not args.values2 or args.speed is None:
             raise ValueError("--param2 needs --values2 LOW:HIGH:COUNT and --speed (m/s)")
-        speeds, values2 = np.array([args.speed]), _range(args.values2, "--values2")
+        speeds, values2 = np.array([args.speed]), cs.grid(args.values2, "--values2")
     else:
-        speeds, values2 = _range(args.speeds, "--speeds"), None
+        if args.values2 is not None or args.speed is not None:
+            raise ValueError("--values2 and --speed belong to a two-parameter map: give --param2 too")
+        speeds, values2, unit = cs.grid(args.speeds, "--speeds", positive=True), None, "m/s"
     data, lines = [], []
     for d in _designs(study, args.design):
         fam = dict(d.family)
-        if args.param.startswith("eps"):
-            if d.gain_param is None:
-                raise ValueError(f"--param {args.param}: design {d.name!r} has no relative-steering gains")
+        if args.param.startswith("eps") and d.gain_param is not None:
+            # the design's own steering gains become the sweep's ε (the others stay 0)
             fam = fam | {"gains": None, "eps": tuple(d.controller["eps"])}
         smap = stability_map(fam, args.param, values, speeds, mode=args.mode,
                              progress=False if args.no_progress else None,
                              param2=args.param2, values2=values2)
-        cols = smap.speeds if values2 is None else values2
-        unit = "m/s" if values2 is None else "(SI)"
-        bounds = []
-        for i, v in enumerate(values):
-            s_ = smap.stable[i]
-            ch = [{"between": [float(cols[j]), float(cols[j + 1])], "direction": "loses" if s_[j] else "regains"}
-                  for j in np.flatnonzero(s_[1:] != s_[:-1])]
-            bounds.append({"value": float(v), "changes": ch})
+        bounds = [{"value": float(v), "changes": [{"between": [lo, hi], "direction": way}
+                                                  for lo, hi, way in smap.boundaries(i)]}
+                  for i, v in enumerate(smap.values)]
         data.append({"design": d.name, "param": args.param, "param2": args.param2 or "speed",
                      "columns_unit": unit, "mode": smap.mode,
                      "evaluated": smap.evaluated, "boundary": bounds,
@@ -151,7 +180,7 @@ def cmd_sweep(args):
             ch = ", ".join(f"{c['direction']} in {c['between'][0]:.4g}–{c['between'][1]:.4g} {unit}"
                            for c in b["changes"]) or ("stable throughout" if smap.stable[i].all()
                                                       else "unstable throughout")
-            lines.append(f"  {args.param} = {b['value']:.4g}: {ch}")
+            lines.append(f"  {args.param} = {b['value']:.4g} {p_unit}: {ch}")
     _emit(args, data, "\n".join(lines))
 
 
@@ -195,7 +224,7 @@ def cmd_presets(args):
 
 
 def build_parser():
-    ap = argparse.ArgumentParser(prog="railwb", description="Rail-vehicle lateral dynamics workbench")
+    ap = cs.OneLineParser(prog="railwb", description="Rail-vehicle lateral dynamics workbench")
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = ap.add_subparsers(dest="command", required=True)
 
@@ -206,12 +235,14 @@ def build_parser():
             p.add_argument("--json", action="store_true", help="machine-readable output")
         if design:
             p.add_argument("--design", action="append", help="design index or name (repeatable)")
-        p.add_argument("--debug", action="store_true", help="show tracebacks")
+        # SUPPRESS: a --debug before the subcommand is not reset by the subcommand's default
+        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks")
 
     p = sub.add_parser("report", help="write a Markdown report of a study")
     common(p, json_=False, design=False)
     p.add_argument("-o", "--output", default="report", help="output directory (default ./report)")
-    p.add_argument("--force", action="store_true", help="replace an existing report directory")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing report directory written by railwb (never anything else)")
     p.add_argument("--timestamp", default=None, help="text of a generation stamp to include (default none)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (it shows only on a terminal)")
     p.set_defaults(func=cmd_report)
@@ -220,9 +251,9 @@ def build_parser():
     p.set_defaults(func=cmd_stability)
     p = sub.add_parser("asd", help="carbody acceleration spectral density and ride indices")
     common(p)
-    p.add_argument("--fmin", type=float, default=0.1, help="Hz")
-    p.add_argument("--fmax", type=float, default=100.0, help="Hz")
-    p.add_argument("-n", type=int, default=2000, help="number of frequencies")
+    p.add_argument("--fmin", type=cs.frequency_hz, default=0.1, help="lowest frequency of the ASD, Hz")
+    p.add_argument("--fmax", type=cs.frequency_hz, default=100.0, help="highest frequency of the ASD, Hz")
+    p.add_argument("-n", type=cs.frequency_count, default=2000, help="number of frequencies (>= 2)")
     p.add_argument("--location", default=None, help="output (a_c, a_c1, a_c2)")
     p.add_argument("--full", action="store_true", help="include the spectra in --json")
     p.set_defaults(func=cmd_asd)
@@ -230,10 +261,11 @@ def build_parser():
     common(p)
     p.add_argument("--param", default="K_b", help="VehicleParams field, D1…D18 or eps1/eps2/eps3")
     p.add_argument("--values", required=True, help="LOW:HIGH:COUNT (SI)")
-    p.add_argument("--speeds", default="1:240:120", help="LOW:HIGH:COUNT in m/s")
+    p.add_argument("--speeds", default="1:240:120", help="LOW:HIGH:COUNT in m/s (> 0)")
     p.add_argument("--param2", default=None, help="second parameter instead of speed (map at --speed)")
     p.add_argument("--values2", default=None, help="LOW:HIGH:COUNT of --param2 (SI)")
-    p.add_argument("--speed", type=float, default=None, help="speed of a two-parameter map, m/s")
+    p.add_argument("--speed", type=cs.speed, default=None,
+                   help="speed of a two-parameter map: m/s, or with a unit ('100 mph')")
     p.add_argument("--mode", choices=["full", "adaptive"], default="adaptive")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (it shows only on a terminal)")
     p.set_defaults(func=cmd_sweep)
@@ -247,17 +279,54 @@ def build_parser():
     return ap
 
 
+#: Exit statuses: bad input 2; an unexpected failure 1; Ctrl-C 130; SIGTERM 143 (128 + signal).
+EXIT_INPUT, EXIT_BUG, EXIT_SIGINT, EXIT_SIGTERM = 2, 1, 130, 143
+
+
+def _first_line(exc) -> str:
+    msg = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+    return msg.splitlines()[0] if msg.strip() else type(exc).__name__
+
+
 def main(argv=None) -> int:
-    ap = build_parser()
-    args = ap.parse_args(argv)
-    try:
-        args.func(args)
-    except (ValueError, TypeError, KeyError, OSError) as exc:
-        if args.debug:
-            raise
-        msg = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
-        print(f"railwb: error: {msg.splitlines()[0] if msg else type(exc).__name__}", file=sys.stderr)
-        return 2
+    argv = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in argv[:argv.index("--")] if "--" in argv else "--debug" in argv
+    with cs.interrupts_as_exceptions(), cs.one_line_warnings():
+        try:
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit as exc:                 # usage error (one line printed) or --help
+                if exc.code in (0, None):
+                    raise
+                return EXIT_INPUT
+            args.func(args)
+        except KeyboardInterrupt:
+            if debug:
+                traceback.print_exc()
+            print("railwb: interrupted (SIGINT)", file=sys.stderr)
+            return EXIT_SIGINT
+        except cs.Terminated:
+            if debug:
+                traceback.print_exc()
+            print("railwb: terminated (SIGTERM)", file=sys.stderr)
+            return EXIT_SIGTERM
+        except MemoryError:
+            if debug:
+                raise
+            print("railwb: error: out of memory; use coarser grids (see README, Errors and limits)",
+                  file=sys.stderr)
+            return EXIT_INPUT
+        except (ValueError, TypeError, KeyError, OSError) as exc:
+            if debug:
+                raise
+            print(f"railwb: error: {_first_line(exc)}", file=sys.stderr)
+            return EXIT_INPUT
+        except Exception as exc:                      # a bug: say so in one line
+            if debug:
+                raise
+            print(f"railwb: internal error: {type(exc).__name__}: {_first_line(exc)} "
+                  "(run with --debug for the traceback)", file=sys.stderr)
+            return EXIT_BUG
     return 0
 
 

@@ -1,0 +1,123 @@
+"""Plumbing of the ``railwb`` command line: a parser whose errors are one line, option
+types that name what they expect, one-line warnings, and interrupts (Ctrl-C, SIGTERM)
+that end the run cleanly (status 130 / 143) after the report writer has removed its
+temporary directory."""
+from __future__ import annotations
+
+import argparse
+import math
+import signal
+import sys
+import warnings
+from contextlib import contextmanager
+
+import numpy as np
+
+from plants.errors import ParameterError
+from plants.units import speed_to_si
+
+from . import guards
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with its usage errors as one line ``railwb: error: …`` (status 2)."""
+
+    def error(self, message):
+        self.exit(2, f"railwb: error: {message} (see '{self.prog} --help')\n")
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that clean-up code runs (like KeyboardInterrupt)."""
+
+
+@contextmanager
+def interrupts_as_exceptions():
+    """SIGINT → KeyboardInterrupt, SIGTERM → :class:`Terminated`; after the first
+    signal both are ignored, so a second one cannot cut the clean-up short."""
+    def handler(signum, frame):
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, signal.SIG_IGN)
+        raise KeyboardInterrupt if signum == signal.SIGINT else Terminated
+
+    old = {}
+    try:
+        for s in (signal.SIGINT, signal.SIGTERM):
+            old[s] = signal.signal(s, handler)
+    except ValueError:                      # not the main thread: leave signals alone
+        pass
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+@contextmanager
+def one_line_warnings(stream=None):
+    """Show each warning as one line ``railwb: warning: …`` on stderr."""
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"railwb: warning: {str(message).splitlines()[0]}", file=stream or sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.showwarning = show
+        yield
+
+
+def frequency_hz(text: str) -> float:
+    """Option type: a finite frequency > 0 in Hz."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"expected a finite frequency > 0 in Hz, got {text!r}")
+    return v
+
+
+def frequency_count(text: str) -> int:
+    """Option type: a whole number of frequencies >= 2."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 2:
+        raise argparse.ArgumentTypeError(f"expected a whole number of frequencies >= 2, got {text!r}")
+    return n
+
+
+def speed(text: str) -> float:
+    """Option type: a speed > 0, a number in m/s or with its unit ('100 mph')."""
+    try:
+        return speed_to_si(float(text) if is_number(text) else text, "speed")
+    except ParameterError:
+        raise argparse.ArgumentTypeError(f"expected a speed > 0 in m/s or with its unit (e.g. '100 mph'), "
+                                         f"got {text!r}") from None
+
+
+def is_number(text) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def grid(text: str, option: str, *, positive: bool = False) -> np.ndarray:
+    """LOW:HIGH:COUNT → COUNT evenly spaced values (finite; > 0 with ``positive``), with
+    COUNT within the 'parameter_values' cap."""
+    parts = text.split(":")
+    try:
+        lo, hi, n = (float(x) for x in parts)
+    except ValueError:
+        raise ValueError(f"{option} {text!r}: expected LOW:HIGH:COUNT, e.g. 0:11:56") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"{option} {text!r}: LOW and HIGH must be finite numbers")
+    if not (math.isfinite(n) and n >= 2 and n == int(n)):
+        raise ValueError(f"{option} {text!r}: COUNT must be a whole number >= 2")
+    if lo == hi:
+        raise ValueError(f"{option} {text!r}: LOW and HIGH must differ")
+    if positive and not (lo > 0 and hi > 0):
+        raise ValueError(f"{option} {text!r}: speeds must be > 0 m/s")
+    guards.check_size(f"{option} {text!r}", int(n), "parameter_values")
+    return np.linspace(lo, hi, int(n))
