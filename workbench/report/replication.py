@@ -29,6 +29,12 @@ differently although the unstable speeds and bands are where the thesis puts the
 near x ≈ 10 at 100 mph (oversteer); we find no instability up to x = 200. The loci for
 x = 0…5 (the plotted range) have the thesis's shape.
 
+**Fig. 4-8.** With K_b × 0.5 the baseline vehicle is unstable at 100 mph (V_c ≈ 113 ft/s,
+ζ ≈ −0.018), so it has no stationary ASD to set beside the thesis's curve; the workbench
+used to print a "peak" there (the squared response of an unstable system), which is not a
+spectral density. Between K_b × 1 and × 2 the peak falls as the thesis says. The thesis's
+K_b × 0.5 curve must come from another speed or parameter set than the one read here.
+
 **Fig. 7-8.** At 100 mph every steering case needs ≤ 0.6 hp; ε = (1,1,1) at 150 mph needs
 about 1.06 hp. The chart's speeds are not legible in the OCR text.
 """

@@ -7,7 +7,7 @@ import numpy as np
 import controllers
 import plants
 
-from .. import plotting
+from .. import guards, plotting
 from ..curving import closed_form_lmo
 from ..family import as_model
 from ..maps import stability_map
@@ -28,8 +28,10 @@ EX = plants.thesis_example_vehicle
 
 
 def _asd_fig(curves, title, loc="a_c"):
-    lines = [(F, acceleration_psd(fam, F, [v], location=location or loc).psd[0], label)
-             for label, (fam, v, location) in curves.items()]
+    asds = {label: acceleration_psd(fam, F, [v], location=location or loc)
+            for label, (fam, v, location) in curves.items()}
+    lines = [(F, a.psd[0], label if a.stable[0] else f"{label}: {a.status[0]}, no ASD")
+             for label, a in asds.items()]
     return plotting.line_figure(lines, xlabel="frequency [Hz]", ylabel="lateral acceleration PSD [g²/Hz]",
                                 title=title, log=True)
 
@@ -147,8 +149,13 @@ def fig_4_8():
     fig = _asd_fig(cur, "Fig. 4-8: K_b × 0.5, 1, 2 at 100 mph")
     pk = [_peak(f[0], f[1])[1] for f in cur.values()]
     nums = {f"peak_{i}": v for i, v in enumerate(pk)}
+    status = {k: guards.stability_status(as_model(f[0]), [f[1]])[1][0] for k, f in cur.items()}
+    text = "; ".join(f"{k}: {v:.3e} g²/Hz" if np.isfinite(v) else f"{k}: {status[k]}, no stationary ASD"
+                     for k, v in zip(cur, pk))
+    # all three must be stable and ordered to reproduce the figure; K_b × 0.5 is not stable
+    # at 100 mph (see Discrepancies)
     return fig, nums, "yaw stiffness depresses the hunting peak, asymptotes unchanged", \
-        "peaks " + ", ".join(f"{v:.3e}" for v in pk) + " g²/Hz", OK if pk[0] > pk[1] > pk[2] else DIFF
+        text, OK if pk[0] > pk[1] > pk[2] else DIFF
 
 
 def fig_4_10():
