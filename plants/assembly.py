@@ -14,14 +14,18 @@ Components, each added once:
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from .control_law import GAIN_TERMS, gain_vector, GAIN_NAMES
-from .errors import ModelError
+from .errors import ModelError, PlausibilityWarning
 from .model import Output, SecondOrderModel
 from .params import VehicleParams
 
 CARBODIES = ("lmo", "rpb")
+#: |ρ| of a carbody point beyond which it is off the carbody (ends about 1.5·L from the centre).
+MAX_RHO = 2.0
 TRUCKS = ("rc", "riw")
 YAW_SECONDARIES = ("parallel", "series")
 
@@ -198,6 +202,9 @@ def carbody_point_output(model_or_params, rho: float, *, carbody: str = "rpb",
         p = model_or_params
     if not np.isfinite(rho):
         raise ModelError(f"rho = {rho!r}: must be finite")
+    if abs(rho) > MAX_RHO:
+        warnings.warn(f"rho = {rho:g}: a point {abs(rho):g}·L from the carbody centre is beyond the "
+                      f"carbody (trucks at ±1, ends within ±{MAX_RHO:g})", PlausibilityWarning, stacklevel=3)
     n = len(dofs)
     a = np.zeros(n)
     a[dofs.index("y_c")] = 1.0

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from numbers import Real
 
 import numpy as np
 
@@ -95,6 +96,8 @@ class Plant:
 
     def carbody_acceleration_at(self, rho: float) -> Output:
         """Output: carbody lateral acceleration at ρ·L ahead of the centre, m/s² (Eq. 9.1.3)."""
+        if isinstance(rho, bool) or not isinstance(rho, Real):
+            raise ModelError(f"rho = {rho!r}: expected a number (position along the carbody in units of L)")
         return carbody_point_output(self.model, float(rho))
 
     @property
@@ -115,7 +118,12 @@ class Plant:
         named outputs, ``inputs`` to ``['y_rf']``.
         """
         m = self.model
-        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        try:
+            omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        except (TypeError, ValueError):
+            raise ModelError(f"omega: expected frequencies in rad/s (numbers), got {omega!r}") from None
+        if omega.ndim != 1 or not np.all(np.isfinite(omega)):
+            raise ModelError("omega: expected a 1-D array of finite frequencies in rad/s")
         outs = [self.output(o) for o in (self.outputs if outputs is None else _as_list(outputs))]
         ins = [RAIL_INPUT] if inputs is None else _as_list(inputs)
         for i in ins:

@@ -51,7 +51,7 @@ def to_si(value, si_unit: str, name: str) -> float:
             except Exception as exc:  # pint raises several types for bad strings
                 raise ParameterError(
                     f"{name}: cannot read {value!r} as a quantity ({exc}); "
-                    f"expected something like '1.0 {si_unit}'"
+                    + (f"expected something like '1.0 {si_unit}'" if si_unit else "expected a number")
                 ) from None
         elif isinstance(value, pint.Quantity):
             q = value

@@ -7,6 +7,7 @@ value and what was expected, so that the command line can print it as one line.
 """
 from __future__ import annotations
 
+import math
 import os
 from numbers import Integral, Real
 
@@ -114,12 +115,23 @@ def value_grid(values, name: str, *, min_size: int = 1) -> np.ndarray:
     return ascending(a, name)
 
 
+#: Frequencies an analysis accepts, Hz: the lateral dynamics of the model live in
+#: 0.1–100 Hz; outside this range ω² under- or overflows against the rail PSD A·V/ω².
+FREQUENCY_RANGE_HZ = (1e-6, 1e4)
+
+
 def frequencies(values, name: str = "frequency_hz") -> np.ndarray:
-    """A grid of frequencies in Hz, each finite and > 0, returned ascending."""
+    """A grid of frequencies in Hz, each finite, > 0 and within :data:`FREQUENCY_RANGE_HZ`,
+    returned ascending."""
     f = real_array(values, name)
     bad = np.flatnonzero(f <= 0)
     if bad.size:
         raise ModelError(f"{name}[{bad[0]}] = {show(f[bad[0]])}: frequencies must be > 0 Hz")
+    lo, hi = FREQUENCY_RANGE_HZ
+    bad = np.flatnonzero((f < lo) | (f > hi))
+    if bad.size:
+        raise ModelError(f"{name}[{bad[0]}] = {show(f[bad[0]])} Hz: outside {lo:g}–{hi:g} Hz, the range "
+                         "the workbench computes spectra over")
     return ascending(f, name)
 
 
@@ -136,6 +148,9 @@ def band(value, name: str = "band_hz") -> tuple:
     if not 0 < lo < hi:
         raise ModelError(f"{name} = {value!r}: expected 0 < low < high (Hz); a reversed or "
                          "zero-width band has no content")
+    if lo < FREQUENCY_RANGE_HZ[0] or hi > FREQUENCY_RANGE_HZ[1]:
+        raise ModelError(f"{name} = {value!r}: outside {FREQUENCY_RANGE_HZ[0]:g}–{FREQUENCY_RANGE_HZ[1]:g} Hz, "
+                         "the range the workbench computes spectra over")
     return (lo, hi)
 
 
@@ -147,11 +162,14 @@ def positive(value, name: str, unit: str) -> float:
     return x
 
 
-def count(value, name: str, *, minimum: int = 1) -> int:
+def count(value, name: str, *, minimum: int = 1, maximum: int | None = None) -> int:
     """A whole number >= ``minimum`` (bools refused)."""
-    ok = isinstance(value, Integral) or (isinstance(value, Real) and float(value).is_integer())
-    if isinstance(value, (bool, np.bool_)) or not ok or int(value) < minimum:
-        raise ModelError(f"{name} = {show(value)}: expected a whole number >= {minimum}")
+    ok = isinstance(value, Integral) or (isinstance(value, Real) and math.isfinite(value)
+                                         and float(value).is_integer())
+    if isinstance(value, (bool, np.bool_)) or not ok or int(value) < minimum or \
+            (maximum is not None and int(value) > maximum):
+        most = "" if maximum is None else f" and <= {maximum}"
+        raise ModelError(f"{name} = {show(value)}: expected a whole number >= {minimum}{most}")
     return int(value)
 
 

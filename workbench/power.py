@@ -54,6 +54,7 @@ def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 8000,
     V = guards.speeds(speeds)
     band_hz = guards.band(band_hz)
     n_freq = guards.count(n_freq, "n_freq", minimum=2)
+    guards.check_size(f"control_power: n_freq = {n_freq:,} × {V.size} speeds", n_freq * V.size, "response_points")
     roughness = roughness_m(roughness)
     stable, status = guards.stability_status(model, V)
     w_lo, w_hi = 2 * np.pi * band_hz[0], 2 * np.pi * band_hz[1]

@@ -12,7 +12,7 @@ import numpy as np
 
 from plants import ModelError, Plant
 from plants.presets import ROUGHNESS_A
-from plants.units import G_ACCEL, to_si
+from plants.units import G_ACCEL, speed_to_si, to_si
 
 from . import guards
 from .family import as_model
@@ -24,6 +24,8 @@ from .weighting import (SPERLING_BAND_HZ, iso_comfort_wording, iso_wd, sperling_
 DEFAULT_ROUGHNESS = to_si(ROUGHNESS_A, "m", "A")
 #: Log-spaced points of the ride indices' own frequency grid (besides the pole patches).
 INDEX_GRID_POINTS = 4000
+#: Wheelbase nodes listed per speed at most (the lowest ones).
+MAX_NODES = 1000
 
 
 def roughness_m(value) -> float:
@@ -32,8 +34,13 @@ def roughness_m(value) -> float:
 
 
 def rail_psd(omega, speed, roughness: float = DEFAULT_ROUGHNESS):
-    """Rail centreline PSD Φ = A·V/ω² (Eq. 3.11.1), single-sided, m² per rad/s."""
+    """Rail centreline PSD Φ = A·V/ω² (Eq. 3.11.1), single-sided, m² per rad/s; ``speed``
+    in m/s (or a string/quantity), or an array of speeds broadcast against ``omega``."""
     w = np.asarray(omega, dtype=float)
+    if np.ndim(speed) == 0:
+        speed = speed_to_si(speed)
+    elif not np.all(np.asarray(speed) > 0):
+        raise ModelError("rail_psd: speeds must be > 0 m/s")
     return roughness_m(roughness) * speed / w**2
 
 
@@ -57,7 +64,8 @@ class AccelerationPSD:
 
     ``psd[i, j]`` at ``speeds[i]`` (m/s), ``frequency_hz[j]``; ``location`` is the
     output used.  Asymptotes (same units): ``lfa`` (Eq. 4.2.2), ``hfa`` (Eq. 4.2.5),
-    ``hfe`` (Eq. 4.2.6); ``nodes_hz[i]`` the wheelbase nodes (Eq. 4.3.3).  ``stable[i]``
+    ``hfe`` (Eq. 4.2.6); ``nodes_hz[i]`` the wheelbase nodes (Eq. 4.3.3, the lowest
+    :data:`MAX_NODES`).  ``stable[i]``
     and ``status[i]`` per speed: at an unstable speed the row of ``psd`` is NaN (the
     asymptotes, properties of the rail input, are kept).
     """
@@ -167,8 +175,8 @@ def acceleration_psd(plant_or_family, frequency_hz, speeds=None, *, location="a_
     lfa = roughness * V[:, None] * w[None, :] ** 2 * to_g2hz
     hfe = (roughness / V[:, None]) * (4 * p.f * p.B_c / (p.m_b * p.m_c)) ** 2 / w[None, :] ** 2 * to_g2hz
     hfa = hfe * np.cos(w[None, :] * tau / 2) ** 2                     # |(1+e^{-jωτ})/2|²
-    nodes = [list((2 * np.arange(int(f.max() * 4 * p.k * p.h / v) // 2 + 1) + 1) * v / (4 * p.k * p.h))
-             for v in V]
+    nodes = [list((2 * np.arange(min(MAX_NODES, int(f.max() * 4 * p.k * p.h / v) // 2 + 1)) + 1)
+                  * v / (4 * p.k * p.h)) for v in V]
     nodes = [[x for x in n if x <= f.max()] for n in nodes]
     return AccelerationPSD(f, V, psd, o.name, approximation, lfa, hfa, hfe, nodes, roughness, model, o,
                            stable, status)

@@ -43,6 +43,8 @@ class RideGoal:
     psd_g2_per_hz: np.ndarray = field(repr=False)
 
     def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ModelError(f"ride goal name = {self.name!r}: expected a non-empty string")
         where = f"ride goal {self.name!r}"
         f = _positive_finite(self.frequency_hz, f"{where}: frequency_hz")
         p = _positive_finite(self.psd_g2_per_hz, f"{where}: psd_g2_per_hz")

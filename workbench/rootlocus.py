@@ -71,7 +71,7 @@ def root_locus(family, param, values, *, speed=None, refine: int = 4) -> RootLoc
     approaches.  ``values`` form a strictly monotonic grid (kept ascending); speeds (as
     values or ``speed=``) are m/s numbers, quantities or strings ('100 mph'), > 0.
     """
-    refine = guards.count(refine, "refine", minimum=0)
+    refine = guards.count(refine, "refine", minimum=0, maximum=20)
     if isinstance(param, str) and param == "speed":
         if speed is not None:
             raise ModelError("root_locus: param='speed' runs over the speeds in values; do not give speed=")
@@ -95,6 +95,8 @@ def root_locus(family, param, values, *, speed=None, refine: int = 4) -> RootLoc
             break
         extra = [0.5 * (values[k - 1] + values[k]) for k in jumps]
         values = np.sort(np.r_[values, extra])
+        guards.check_size(f"root_locus: {values.size:,} values after refining close approaches",
+                          values.size, "parameter_values")
     poles = track_branches(lam)
     n = model.n_dof
     labels = [label_from_split(energy_split(model, vec[0][:n, np.argmin(np.abs(lam[0] - p))], p))

@@ -34,7 +34,7 @@ def _controller(c, where, path):
     if not isinstance(c, dict):
         raise _err(where, path, f"expected a table, got {type(c).__name__} {c!r}")
     kind = c.get("type", "none")
-    if kind not in CONTROLLER_KEYS:
+    if not isinstance(kind, str) or kind not in CONTROLLER_KEYS:
         raise _err(where, f"{path}.type", f"{kind!r}: expected one of {list(CONTROLLER_KEYS)}")
     own, required = CONTROLLER_KEYS[kind]
     for key in c:

@@ -75,9 +75,11 @@ def design_summary(family, speeds, *, name="design", speed_range=(1.0, 150.0),
         actuator = "T_bc" if "T_bc" in model.actuators else "T_bc1"
     if actuator is not None and actuator not in model.actuators:
         raise ModelError(f"actuator = {actuator!r}: expected one of {list(model.actuators)}")
+    f = np.logspace(-1, 2, 3000)
+    guards.check_size(f"design_summary: {V.size:,} speeds × {f.size:,} frequencies", V.size * f.size,
+                      "response_points")
     crit = critical_speeds(model, speed_range)
     stable, status = guards.stability_status(model, V)
-    f = np.logspace(-1, 2, 3000)
     rows = []
     for v, ok, st in zip(V, stable, status):
         r = {"speed_m_s": float(v), "speed_mph": float(v / MPH), "stable": bool(ok), "status": st}

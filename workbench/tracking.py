@@ -80,6 +80,8 @@ def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: 
     if not rtol < 0.1:
         raise ModelError(f"rtol = {rtol!r}: expected a relative accuracy below 0.1 (e.g. 1e-4)")
     max_doublings = guards.count(max_doublings, "max_doublings", minimum=1)
+    guards.check_size(f"rms_tracking_error: {V.size:,} speeds × 2,000 frequencies", V.size * 2000,
+                      "response_points")
     guards.check_size(f"rms_tracking_error: max_doublings = {max_doublings} (a grid of "
                       f"{2000 * 2 ** (max_doublings - 1):,} frequencies)", 2000 * 2 ** (max_doublings - 1),
                       "response_points")

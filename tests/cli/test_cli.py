@@ -172,7 +172,7 @@ def test_bad_study_file(tmp_path, capsys, text, where, sub):
     assert err.startswith(f"railwb: error: {path}: {where}: ")
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "out").exists()
-    with pytest.raises(StudyError):
+    with pytest.raises(StudyError, match=re.escape(f"{path}: {where}: ")):
         main([sub, str(path), "--debug", *extra])
 
 

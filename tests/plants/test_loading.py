@@ -49,7 +49,7 @@ def test_toml_file(tmp_path, baseline):
 
 
 def test_wrong_dimension_names_key():
-    with pytest.raises(ParameterError, match=r"I_b.*dimension"):
+    with pytest.raises(ParameterError, match=r"^I_b: '1.591e6 slug\*inch' has dimension \[length\] \* \[mass\], expected"):
         plants.params_from_mapping({**TABLE_3_5, "I_b": "1.591e6 slug*inch"})
 
 
@@ -62,7 +62,7 @@ def test_unknown_key_lists_valid_ones():
 def test_missing_key():
     data = dict(TABLE_3_5)
     del data["f"]
-    with pytest.raises(ParameterError, match=r"\bf\b.*missing|missing.*'f'"):
+    with pytest.raises(ParameterError, match=r"^f: missing parameter\(s\) \['f'\]"):
         plants.params_from_mapping(data)
 
 

@@ -197,7 +197,7 @@ def test_gain_values_with_units(baseline):
 
 
 def test_series_needs_a_damper(baseline):
-    with pytest.raises(ModelError, match="B_b"):
+    with pytest.raises(ModelError, match=r"yaw_secondary='series' needs B_b > 0 \(got B_b = 0.0 N\*m\*s\)"):
         plants.build(baseline, yaw_secondary="series", speed=10.0)
 
 

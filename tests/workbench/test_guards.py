@@ -29,7 +29,8 @@ ENTRIES = {
     "steady_curving": lambda fam, V: workbench.steady_curving(fam, V).yR[""],
     "spectral_abscissa": lambda fam, V: workbench.spectral_abscissa(fam, V),
     "root_locus(speed)": lambda fam, V: workbench.root_locus(fam, "speed", V).poles,
-    "root_locus(eps1)": lambda fam, V: workbench.root_locus(fam, "eps1", [0, 1], speed=V[0]).poles,
+    "root_locus(eps1)": lambda fam, V: np.concatenate([workbench.root_locus(fam, "eps1", [0, 1], speed=v).poles.ravel()
+                                                       for v in V]),
     "design_summary": lambda fam, V: np.array([r["speed_m_s"] for r in workbench.design_summary(fam, V).rows]),
 }
 
@@ -49,9 +50,7 @@ def test_speeds_with_units_give_the_numbers_of_si_speeds(fam, entry):
 def test_bad_speeds_are_refused_at_every_entry(fam, entry, bad, index, shown, rule):
     """The message names the argument and index (or ``speed`` for a single speed), the
     value as given and the rule."""
-    if entry == "root_locus(eps1)":                     # speed= takes the first value only
-        if index != 0:
-            pytest.skip("root_locus(eps1) uses one speed")
+    if entry == "root_locus(eps1)":                     # one speed= per call
         where = "speed"
     else:
         where = {"root_locus(speed)": "values (speeds)"}.get(entry, "speeds") + f"[{index}]"
@@ -160,10 +159,40 @@ def test_roughness_with_units_and_the_psd_scales_with_it(fam):
     np.testing.assert_allclose(b, 2 * a, rtol=1e-12)
 
 
+def test_frequencies_outside_the_computed_range_are_refused(fam):
+    """Outside 1e-6–1e4 Hz ω² under- or overflows against the rail PSD A·V/ω² (and the
+    wheelbase nodes of a 1e12 Hz grid do not fit in memory): refused, not inf/NaN."""
+    with pytest.raises(ModelError, match=re.escape("frequency_hz[0] = 1e-300 Hz: outside 1e-06–10000 Hz")):
+        workbench.acceleration_psd(fam, [1e-300, 1.0], [40.0])
+    with pytest.raises(ModelError, match=re.escape("frequency_hz[1] = 1000000000000.0 Hz: outside 1e-06–10000 Hz")):
+        workbench.acceleration_psd(fam, [1.0, 1e12], [40.0])
+    with pytest.raises(ModelError, match=r"band_hz = \(0.3, 1000000.0\): outside 1e-06–10000 Hz"):
+        workbench.ride_indices(workbench.acceleration_psd(fam, F, [40.0]), band_hz=(0.3, 1e6))
+
+
+def test_plant_level_inputs(baseline):
+    plant = plants.build(baseline, "rpb", speed=40.0)
+    with pytest.raises(ModelError, match=r"omega: expected frequencies in rad/s \(numbers\), got 'x'"):
+        plant.frequency_response("x")
+    with pytest.raises(ModelError, match=r"omega: expected a 1-D array of finite frequencies in rad/s"):
+        plant.frequency_response([1.0, float("nan")])
+    with pytest.raises(ModelError, match=r"rho = 'x': expected a number"):
+        plant.carbody_acceleration_at("x")
+    with pytest.warns(plants.PlausibilityWarning, match=r"rho = 1e\+09: a point 1e\+09·L from the carbody centre is beyond"):
+        plant.carbody_acceleration_at(1e9)
+
+
 @pytest.mark.parametrize("n", [0, 1, -5, 2.5, True])
 def test_power_frequency_count(fam, n):
     with pytest.raises(ModelError, match=re.escape(f"n_freq = {n!r}: expected a whole number >= 2")):
         workbench.control_power(dict(fam, eps=(1, 0, 0)), [40.0], n_freq=n)
+
+
+def test_power_and_root_locus_sizes_are_checked_before_the_work(fam):
+    with pytest.raises(GridSizeError, match=r"control_power: n_freq = 1,000,000,000 × 1 speeds"):
+        workbench.control_power(dict(fam, eps=(1, 0, 0)), [40.0], n_freq=10**9)
+    with pytest.raises(ModelError, match=r"refine = 100: expected a whole number >= 0 and <= 20"):
+        workbench.root_locus(fam, "K_b", [1e6, 2e6], speed=40.0, refine=100)
 
 
 def test_rtol_and_doublings_of_the_tracking_integral(fam):

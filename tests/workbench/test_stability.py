@@ -127,7 +127,7 @@ def test_two_parameter_map_at_one_speed(baseline):
     for i, j in [(0, 0), (5, 17), (17, 3), (9, 10)]:
         direct = plants.build(baseline.replace(K_b=kb[i], f=f[j]), speed=80.0).poles().real.max()
         assert full.abscissa[i, j] == pytest.approx(direct, rel=1e-9, abs=1e-12)
-    with pytest.raises(plants.ModelError, match="one speed"):
+    with pytest.raises(plants.ModelError, match="a two-parameter map is at one speed: give speeds as a single value"):
         workbench.stability_map(fam, "K_b", kb, [60.0, 80.0], param2="f", values2=f)
 
 

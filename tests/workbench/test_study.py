@@ -30,6 +30,7 @@ def _write(tmp_path, text, name="s.toml"):
     ("[[controllers]]\ntype = 'relative_steering'\neps = [1, true, 0]\n", "controllers[0].eps", "eps[1] = True"),
     ("[[controllers]]\ntype = 'relative_steering'\n", "controllers[0].eps", "missing"),
     ("[[controllers]]\ntype = 'none'\neps = [1, 1, 0]\n", "controllers[0].eps", "not a key of a 'none' controller"),
+    ("[[controllers]]\ntype = ['none']\n", "controllers[0].type", "['none']: expected one of"),
     ("[[controllers]]\ntype = 'gains'\ngains = [1, 2, 3]\n", "controllers[0].gains", "expected a table of gains"),
     ("[[controllers]]\ntype = 'gains'\ngains = { D1 = 'abc' }\n", "controllers[0].gains.D1", "cannot read 'abc'"),
     ("[[controllers]]\ntype = 'gains'\ngains = { D1 = '3 m' }\n", "controllers[0].gains.D1", "has dimension [length]"),
