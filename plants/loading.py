@@ -61,13 +61,19 @@ def read_utf8(path: str | Path, error=ParameterError, what: str = "file") -> str
                     f"save the {what} as UTF-8") from None
 
 
+def read_toml(path: str | Path, error=ParameterError, what: str = "file") -> dict:
+    """The TOML document in ``path`` (see :func:`read_utf8`); invalid TOML raises ``error``
+    naming the file and the position."""
+    try:
+        return tomllib.loads(read_utf8(path, error, what))
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML ({exc})") from None
+
+
 def params_from_toml(path: str | Path, table: str | None = "vehicle") -> VehicleParams:
     """Read parameters from the TOML file ``path`` (table ``table``; ``None`` = top level)."""
     path = Path(path)
-    try:
-        doc = tomllib.loads(read_utf8(path, ParameterError, "file"))
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
+    doc = read_toml(path, ParameterError, "file")
     if table is not None:
         if table not in doc:
             raise ParameterError(f"{path}: missing table [{table}]")

@@ -6,7 +6,6 @@ shows the traceback.  Ctrl-C and SIGTERM end with one line and status 130 / 143.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import traceback
@@ -235,8 +234,8 @@ def build_parser():
             p.add_argument("--json", action="store_true", help="machine-readable output")
         if design:
             p.add_argument("--design", action="append", help="design index or name (repeatable)")
-        # SUPPRESS: a --debug before the subcommand is not reset by the subcommand's default
-        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help="show tracebacks")
+        # accepted after the subcommand too; main() looks for --debug anywhere on the line
+        p.add_argument("--debug", action="store_true", help="show tracebacks")
 
     p = sub.add_parser("report", help="write a Markdown report of a study")
     common(p, json_=False, design=False)
@@ -300,16 +299,12 @@ def main(argv=None) -> int:
                     raise
                 return EXIT_INPUT
             args.func(args)
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, cs.Terminated) as exc:
             if debug:
                 traceback.print_exc()
-            print("railwb: interrupted (SIGINT)", file=sys.stderr)
-            return EXIT_SIGINT
-        except cs.Terminated:
-            if debug:
-                traceback.print_exc()
-            print("railwb: terminated (SIGTERM)", file=sys.stderr)
-            return EXIT_SIGTERM
+            term = isinstance(exc, cs.Terminated)
+            print(f"railwb: {'terminated (SIGTERM)' if term else 'interrupted (SIGINT)'}", file=sys.stderr)
+            return EXIT_SIGTERM if term else EXIT_SIGINT
         except MemoryError:
             if debug:
                 raise

@@ -66,11 +66,8 @@ def one_line_warnings(stream=None):
 
 def frequency_hz(text: str) -> float:
     """Option type: a finite frequency > 0 in Hz, within guards.FREQUENCY_RANGE_HZ."""
-    try:
-        v = float(text)
-    except ValueError:
-        v = math.nan
-    if not (math.isfinite(v) and v > 0):
+    v = guards.parse_positive(text)
+    if v is None:
         raise argparse.ArgumentTypeError(f"expected a finite frequency > 0 in Hz, got {text!r}")
     lo, hi = guards.FREQUENCY_RANGE_HZ
     if not lo <= v <= hi:

@@ -65,8 +65,8 @@ def speeds(values, name: str = "speeds") -> np.ndarray:
     return speeds_to_si(values, name)
 
 
-def real_array(values, name: str, *, min_size: int = 1) -> np.ndarray:
-    """A 1-D array of at least ``min_size`` finite real numbers."""
+def real_array(values, name: str, *, min_size: int = 1, positive: bool = False) -> np.ndarray:
+    """A 1-D array of at least ``min_size`` finite real numbers (each > 0 with ``positive``)."""
     if isinstance(values, (str, bytes)) or isinstance(values, (bool, np.bool_)):
         raise ModelError(f"{name}: expected a list of numbers, got {values!r}")
     try:
@@ -78,9 +78,10 @@ def real_array(values, name: str, *, min_size: int = 1) -> np.ndarray:
         raise ModelError(f"{name}: expected a 1-D list of numbers, got shape {a.shape}")
     if a.size < min_size:
         raise ModelError(f"{name}: expected at least {min_size} value(s), got {a.size}")
-    bad = np.flatnonzero(~np.isfinite(a))
+    bad = np.flatnonzero(~(np.isfinite(a) & (a > 0)) if positive else ~np.isfinite(a))
     if bad.size:
-        raise ModelError(f"{name}[{bad[0]}] = {show(a[bad[0]])}: expected a finite number")
+        raise ModelError(f"{name}[{bad[0]}] = {show(a[bad[0]])}: expected a finite number"
+                         + (" > 0" if positive else ""))
     return a
 
 
@@ -199,3 +200,12 @@ def nan_to_none(values) -> list:
     """``values.tolist()`` with NaN as ``None`` (JSON ``null``: no number computed there)."""
     a = np.asarray(values, dtype=float)
     return np.where(np.isnan(a), None, a).tolist()
+
+
+def parse_positive(text) -> float | None:
+    """``text`` (a string or number) as a finite number > 0, or None if it is not one."""
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) and v > 0 else None

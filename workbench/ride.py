@@ -120,16 +120,22 @@ class AccelerationPSD:
         w = 2 * np.pi * f
         return f, (G.real**2 + G.imag**2) * rail_psd(w, self.speeds[i], self.roughness_m) * 2 * np.pi / G_ACCEL**2
 
-    def peak(self, band_hz=(0.1, 100.0)):
-        """(frequency Hz, PSD g²/Hz) of the largest value in ``band_hz`` (0 < low < high),
-        per speed, on the pole-resolved grid (see :meth:`resolved`); NaN where unstable."""
+    def largest(self, band_hz, scale=None):
+        """Per speed, (f Hz, value) where PSD·``scale(f)`` is largest in ``band_hz`` (0 < low <
+        high) on the pole-resolved grid (see :meth:`resolved`); NaN where unstable."""
         guards.band(band_hz)
-        out_f, out_p = np.full(len(self.speeds), np.nan), np.full(len(self.speeds), np.nan)
+        out_f, out_v = np.full(len(self.speeds), np.nan), np.full(len(self.speeds), np.nan)
         for i in np.flatnonzero(self.stable):
             f, p = self.resolved(i, band_hz)
-            k = int(np.argmax(p))
-            out_f[i], out_p[i] = f[k], p[k]
-        return out_f, out_p
+            v = p if scale is None else p * scale(f)
+            k = int(np.nanargmax(v))
+            out_f[i], out_v[i] = f[k], v[k]
+        return out_f, out_v
+
+    def peak(self, band_hz=(0.1, 100.0)):
+        """(frequency Hz, PSD g²/Hz) of the largest value in ``band_hz``, per speed (NaN
+        where unstable); see :meth:`largest`."""
+        return self.largest(band_hz)
 
     def to_dict(self) -> dict:
         return {"frequency_hz": self.frequency_hz.tolist(), "speeds_m_s": self.speeds.tolist(),

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import math
-import tomllib
 from dataclasses import dataclass, field
 from numbers import Real
 from pathlib import Path
@@ -13,23 +12,10 @@ from pathlib import Path
 import numpy as np
 
 from plants import ModelError
-from plants.loading import read_utf8
+from plants.loading import read_toml, read_utf8
 from plants.units import show
 
-
-def _positive_finite(values, what: str) -> np.ndarray:
-    """A 1-D float array whose every entry is finite and > 0; errors name ``what[i]``."""
-    try:
-        a = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise ModelError(f"{what}: expected a list of numbers, got {values!r}") from None
-    if a.ndim != 1:
-        raise ModelError(f"{what}: expected a 1-D list of numbers, got shape {a.shape}")
-    bad = np.flatnonzero(~(np.isfinite(a) & (a > 0)))
-    if bad.size:
-        i = int(bad[0])
-        raise ModelError(f"{what}[{i}] = {show(a[i])}: expected a finite number > 0")
-    return a
+from . import guards
 
 
 @dataclass(frozen=True)
@@ -46,8 +32,8 @@ class RideGoal:
         if not isinstance(self.name, str) or not self.name.strip():
             raise ModelError(f"ride goal name = {self.name!r}: expected a non-empty string")
         where = f"ride goal {self.name!r}"
-        f = _positive_finite(self.frequency_hz, f"{where}: frequency_hz")
-        p = _positive_finite(self.psd_g2_per_hz, f"{where}: psd_g2_per_hz")
+        f = guards.real_array(self.frequency_hz, f"{where}: frequency_hz", min_size=0, positive=True)
+        p = guards.real_array(self.psd_g2_per_hz, f"{where}: psd_g2_per_hz", min_size=0, positive=True)
         if f.shape != p.shape or f.size < 2:
             raise ModelError(f"{where}: need >= 2 (frequency, psd) pairs of equal length, got "
                              f"{f.size} frequencies and {p.size} values")
@@ -81,12 +67,7 @@ class RideGoal:
             raise ModelError(f"ride goal {self.name!r} ({self.frequency_hz[0]:g}–{self.frequency_hz[-1]:g} Hz) "
                              f"does not overlap the ASD's frequency range "
                              f"({asd.frequency_hz[0]:g}–{asd.frequency_hz[-1]:g} Hz)")
-        worst, where = np.full(len(asd.speeds), np.nan), np.full(len(asd.speeds), np.nan)
-        for i in np.flatnonzero(asd.stable):
-            f, p = asd.resolved(i, (lo, hi))
-            ratio = p / self(f)
-            j = int(np.argmax(ratio))
-            worst[i], where[i] = ratio[j], f[j]
+        where, worst = asd.largest((lo, hi), lambda f: 1.0 / self(f))
         return worst, where
 
     def to_dict(self) -> dict:
@@ -100,17 +81,12 @@ def load_ride_goal(path) -> RideGoal:
     lines, then a header ``frequency_hz,psd_g2_per_hz`` and rows of exactly two numbers).
     Errors name the file, the line (CSV) or key and index (TOML), and the value."""
     path = Path(path)
-    text = read_utf8(path, ModelError, "ride-goal file")
     if path.suffix.lower() == ".toml":
-        return _from_toml(path, text)
-    return _from_csv(path, text)
+        return _from_toml(path, read_toml(path, ModelError, "ride-goal file"))
+    return _from_csv(path, read_utf8(path, ModelError, "ride-goal file"))
 
 
-def _from_toml(path, text):
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"{path}: not valid TOML ({exc})") from None
+def _from_toml(path, doc):
     unknown = sorted(set(doc) - {"name", "provenance", "frequency_hz", "psd_g2_per_hz"})
     if unknown:
         raise ModelError(f"{path}: {unknown[0]}: unknown key; expected name, provenance, "
@@ -152,11 +128,8 @@ def _from_csv(path, text):
                              f"got {len(row)}: {ln.strip()!r}")
         vals = []
         for col, x in zip(("frequency_hz", "psd_g2_per_hz"), row):
-            try:
-                v = float(x)
-            except ValueError:
-                v = math.nan
-            if not (math.isfinite(v) and v > 0):
+            v = guards.parse_positive(x)
+            if v is None:
                 raise ModelError(f"{path}:{n}: {col} = {x.strip()!r}: expected a finite number > 0")
             vals.append(v)
         if prev is not None and not vals[0] > prev:

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import tomllib
 import warnings
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -13,7 +12,7 @@ from pathlib import Path
 
 import plants
 from plants import ParameterError
-from plants.loading import read_utf8
+from plants.loading import read_toml
 from plants.units import speed_to_si
 
 from . import guards
@@ -230,9 +229,4 @@ def load_study(path=None) -> Study:
     if path is None:
         return parse_study(DEFAULT_STUDY)
     path = Path(path)
-    text = read_utf8(path, StudyError, "study file")
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise StudyError(f"{path}: not valid TOML ({exc})") from None
-    return parse_study(doc, str(path), path.parent)
+    return parse_study(read_toml(path, StudyError, "study file"), str(path), path.parent)
