@@ -8,7 +8,7 @@ import plants
 import workbench
 import controllers
 
-MPH = 0.44704
+from plants.units import MPH
 vehicle = plants.thesis_example_vehicle()
 params, gains = controllers.passive_asymmetric(vehicle, sigma_k=0.25, sigma_b=0.5)
 print(gains)

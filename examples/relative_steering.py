@@ -7,7 +7,7 @@ import plants
 import workbench
 import controllers
 
-MPH = 0.44704
+from plants.units import MPH
 params = plants.thesis_baseline()
 eps = (1.0, 1.0, 0.0)                                   # (ε1, ε2, ε3), Eqs. 7.1.4–7.1.6
 

@@ -20,7 +20,7 @@ from ..ride import acceleration_psd
 from ..stability import critical_speeds, spectral_abscissa
 from ..tracking import rms_tracking_error
 
-MPH, FT, INCH = 0.44704, 0.3048, 0.0254
+from plants.units import FT, INCH, MPH
 SLUG_IN2 = 14.593902937206364 * INCH**2
 OK, CHART, DIFF = "reproduced", "reproduced within the chart-reading tolerance", "differs"
 

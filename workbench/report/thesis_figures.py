@@ -20,7 +20,7 @@ from ..tracking import rms_tracking_error
 from .claims import CHART, DIFF, OK
 
 plt = plotting.plt
-MPH, FT, INCH = 0.44704, 0.3048, 0.0254
+from plants.units import FT, INCH, MPH
 F = np.logspace(-1, 2, 1500)
 BASE = plants.thesis_baseline
 RIW = plants.thesis_riw_baseline
