@@ -177,12 +177,14 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
        unchanged).  The certificate is similarity-invariant: if ÂᵀP̂ + P̂Â ≺ 0 then
        P = T⁻ᵀP̂T⁻¹ gives AᵀP + PA = w0·T⁻ᵀ(ÂᵀP̂ + P̂Â)T⁻¹ ≺ 0 (a congruence keeps
        definiteness), likewise for the decay and cone LMIs; the eigenvalues are those of A/w0.
-    3. LMIs in cvxpy (:func:`workbench.lyapunov.solve`): maximise the margin with
-       I ⪯ P ⪯ 1e6·I.
-    4. Re-check in numpy: λmin P, λmax of each vertex LMI, λmin of the multi-convexity
-       matrix and the exact bound over the box, each relative to its scale; the LMI with the
-       solved P(θ) on the dense grid of true closed-loop matrices; the eigenvalues on the
-       same grid.  ``certified`` only if all pass.
+    3. The eigenvalues on the grid: a pole outside the region at a grid point is a
+       counter-example — not certified, and the LMI is not attempted.
+    4. LMIs in cvxpy (:func:`workbench.lyapunov.solve`): maximise the margin with
+       I ⪯ P ⪯ 1e4·I (:data:`workbench.lyapunov.P_BOUND`); 'auto' tries a common P first.
+    5. Re-check in numpy: λmin P, λmax of each vertex LMI, λmin of the multi-convexity
+       matrix and the exact bound over the box, each relative to its scale (> ``threshold``),
+       and the LMI with the solved P(θ) on the dense grid of true closed-loop matrices.
+       ``certified`` only if all pass.
     """
     lo, hi = speed_interval(speed_range)
     alpha = _nonnegative(decay_rate, "decay_rate", "1/s")
@@ -223,12 +225,30 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
     corner_labels = [",".join(f"{n}_{'hi' if c[i] else 'lo'}" for i, n in enumerate(names))
                      for c in itertools.product((0, 1), repeat=k)]
     Ah_v = Ah_c.reshape((2, 2 ** k) + Ah_c.shape[1:])
-    forms = ["common", "affine"] if lyapunov == "auto" else [lyapunov]
-    attempts, best = [], None
+    violations = _grid_violations(grid, alpha, zeta)
+    if violations:      # a pole outside the region at a real speed: no LMI can succeed
+        form, attempts, margins, reasons = "none", [], {}, violations
+        sol = {"P": None, "status": "not attempted", "solve_time_s": 0.0}
+    else:
+        forms = ["common", "affine"] if lyapunov == "auto" else [lyapunov]
+        form, sol, margins, reasons, attempts = _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver,
+                                                       threshold, corner_labels)
+    ok = not reasons
+    return Certificate(
+        certified=ok, speed_range_m_s=(lo, hi), decay_rate_1_s=alpha, damping=zeta,
+        lyapunov=form if sol["P"] is not None else "none", solver=solver, status=sol["status"],
+        solve_time_s=sol["solve_time_s"], margins=margins, threshold=float(threshold),
+        affinity_error=float(err.max()), grid=grid, params_box=box, vertices=vertices,
+        attempts=tuple(attempts), reasons=tuple(reasons),
+        state_names=state_names(closed_model(fam, sched, speed=hi)), state_scale=s,
+        time_scale_1_s=w0, A_vertices=A_c, P=sol["P"])
+
+
+def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labels):
+    """Each Lyapunov form in turn until one passes every re-check; the last attempt otherwise."""
+    attempts = []
     for form in forms:
         sol = lmi.solve(Ah_v, alpha_hat, zeta, form, solver)
-        att = {"lyapunov": form, "status": sol["status"], "solve_time_s": sol["solve_time_s"],
-               "objective_t": sol["t"]}
         reasons, margins = [], {}
         if sol["P"] is None:
             reasons.append(f"{form} P: solver status {sol['status']!r}")
@@ -240,22 +260,12 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
             for key, m in margins.items():
                 if _required(key) and not m >= threshold:
                     reasons.append(f"{form} P: margin {key} = {m:.3g} below {threshold:.0e}")
-        reasons += _grid_violations(grid, alpha, zeta)
-        att["min_margin"] = min((m for k_, m in margins.items() if _required(k_)), default=math.nan)
-        attempts.append(att)
-        best = (form, sol, margins, reasons)
+        attempts.append({"lyapunov": form, "status": sol["status"], "solve_time_s": sol["solve_time_s"],
+                         "objective_t": sol["t"],
+                         "min_margin": min((m for k, m in margins.items() if _required(k)), default=math.nan)})
         if not reasons:
             break
-    form, sol, margins, reasons = best
-    ok = not reasons
-    return Certificate(
-        certified=ok, speed_range_m_s=(lo, hi), decay_rate_1_s=alpha, damping=zeta,
-        lyapunov=form if sol["P"] is not None else "none", solver=solver, status=sol["status"],
-        solve_time_s=sol["solve_time_s"], margins=margins, threshold=float(threshold),
-        affinity_error=float(err.max()), grid=grid, params_box=box, vertices=vertices,
-        attempts=tuple(attempts), reasons=tuple(reasons),
-        state_names=state_names(closed_model(fam, sched, speed=hi)), state_scale=s,
-        time_scale_1_s=w0, A_vertices=A_c, P=sol["P"])
+    return form, sol, margins, reasons, attempts
 
 
 def _why_not_affine(fam, sched) -> str:

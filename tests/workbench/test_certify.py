@@ -76,7 +76,7 @@ def test_unstable_inside_the_range_is_not_certified_although_both_vertices_are_s
     # the dense grid places the unstable band at 96-237 ft/s
     assert dense(fam, (100 * FT, 230 * FT), n=200)[0] > 0
     assert dense(fam, (lo, 95 * FT), n=200)[0] < 0 and dense(fam, (238 * FT, hi), n=200)[0] < 0
-    assert any("dense eigenvalue grid" in r for r in c.reasons)
+    assert any("dense eigenvalue grid" in r for r in c.reasons) and c.status == "not attempted"
 
 
 def test_passive_rc_lmo_beyond_its_critical_speed_is_not_certified(baseline):
