@@ -1,0 +1,92 @@
+"""Benchmark: vertex LMI certificate over a speed interval vs a dense eigenvalue grid, and
+the batched Monte Carlo (issue 11).
+
+Prints, in one run and against baselines measured in the same run:
+ (a) workbench.certify.certify over a speed interval (LMI solve, numpy re-check and its
+     own 200-point grid included) for a few closed loops;
+ (b) the dense-grid eigenvalue check of the same closed loop: system_matrix at N_GRID
+     speeds and one batched numpy.linalg.eigvals (the model is assembled once, not timed);
+     the ratio (a)/(b) — the certificate proves every speed, the grid only its points;
+ (c) workbench.robustness.robustness: samples/s, against a loop that assembles each sample
+     with plants.assemble and calls eigvals (timed on N_NAIVE samples).
+Each time is the best of REPEAT runs.
+"""
+import platform
+import time
+
+import numpy as np
+
+import plants
+from plants.realization import system_matrix
+from workbench import as_model
+from workbench.certify import certify
+from workbench.robustness import robustness
+
+N_GRID = 2000
+N_MC = 100_000
+N_NAIVE = 300
+REPEAT = 3
+
+
+def best(fn, repeat=REPEAT):
+    """Best of ``repeat`` wall-clock runs (s) and the last result."""
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t)
+    return min(times), out
+
+
+def main():
+    p, r = plants.thesis_baseline(), plants.thesis_riw_baseline()
+    print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}")
+    cases = [("passive RC-LMO", dict(params=p), (5.0, 80.0)),
+             ("passive RIW-LMO", dict(params=r, truck="riw"), (5.0, 150.0)),
+             ("steering eps=(1,1,0) LMO", dict(params=p, eps=(1, 1, 0)), (5.0, 150.0)),
+             ("passive RC-RPB", dict(params=p, carbody="rpb"), (5.0, 80.0)),
+             ("steering eps=(1,1,1) RPB (unstable band)", dict(params=p, carbody="rpb", eps=(1, 1, 1)),
+              (50 * 0.3048, 300 * 0.3048))]
+    t = time.perf_counter()
+    certify(cases[0][1], speed_range=cases[0][2])
+    print(f"first certify call of the process (cvxpy import and canonicalisation warm-up): "
+          f"{time.perf_counter() - t:.3f} s")
+    print(f"\n(a) certify vs (b) eigenvalues on {N_GRID} speeds (same closed loop)")
+    print(f"{'closed loop':42s} {'range m/s':>12s} {'verdict':>20s} {'(a) s':>8s} {'(b) s':>8s} {'a/b':>7s}"
+          f" {'grid max Re':>12s}")
+    for name, fam, rng in cases:
+        ta, c = best(lambda: certify(fam, speed_range=rng))
+        model = as_model(fam)
+        V = np.linspace(*rng, N_GRID)
+        tb, lam = best(lambda: np.linalg.eigvals(system_matrix(model, V)))
+        verdict = f"{'certified' if c.certified else 'not'} ({c.lyapunov})"
+        print(f"{name:42s} {rng[0]:5.1f}–{rng[1]:5.1f} {verdict:>20s} {ta:8.3f} {tb:8.4f} {ta / tb:7.1f}"
+              f" {lam.real.max():12.4g}")
+
+    print(f"\n(c) Monte Carlo, default spreads, {N_MC} samples")
+    for name, fam, V in [("passive RC-LMO", dict(params=p), [60.0]),
+                         ("steering eps=(1,1,0) RPB", dict(params=p, carbody="rpb", eps=(1, 1, 0)), [60.0])]:
+        tc, res = best(lambda: robustness(fam, speeds=V, n_samples=N_MC), repeat=1)
+        samples = [res.sample(i) for i in range(N_NAIVE)]
+        fam0 = {**{k: v for k, v in fam.items() if k != "eps"}}
+        if "eps" in fam:
+            from controllers import relative_steering
+            fam0["gains"] = relative_steering(p, fam["eps"])
+
+        def naive():
+            out = []
+            for s in samples:
+                m = plants.assemble(**{**fam0, "params": p.replace(**s)})
+                out.append(np.linalg.eigvals(system_matrix(m, np.array(V))).real.max())
+            return np.array(out)
+
+        tn, ref = best(naive, repeat=1)
+        agree = np.abs(ref - res.max_real_1_s[0, :N_NAIVE]).max()
+        rate, naive_rate = N_MC / tc, N_NAIVE / tn
+        print(f"{name:28s} at {V[0]:.0f} m/s: {rate:9.0f} samples/s batched, {naive_rate:7.0f} samples/s "
+              f"per-sample assembly ({rate / naive_rate:.1f}×); stable {100 * res.fraction_stable[0]:.2f} %; "
+              f"max |Δ max Re λ| on {N_NAIVE} samples {agree:.1e} 1/s")
+
+
+if __name__ == "__main__":
+    main()
