@@ -4,28 +4,17 @@ Prints, in one run: (a) workbench.acceleration_psd; (c) a raw batched
 numpy.linalg.solve of the same dynamic-stiffness systems on prebuilt matrices (the
 practical limit); (b) a python-control frequency response per speed (build the plant,
 its Padé state space, ``frequency_response``).  Targets: (a) ≤ 1.5 × (c), ≥ 20 × faster
-than (b).  Each time is the best of REPEAT runs.
+than (b).  Each time is the best of 3 runs (benchmarks/timing.py).
 """
 import platform
-import time
 
 import numpy as np
 
 import plants
 import workbench
+from timing import best
 
 N_F, N_V = 4000, 50
-REPEAT = 3
-
-
-def best(fn):
-    """Best of REPEAT wall-clock runs (s): the usual guard against a busy machine."""
-    times = []
-    for _ in range(REPEAT):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def run(carbody, location):

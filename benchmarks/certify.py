@@ -9,7 +9,7 @@ Prints, in one run and against baselines measured in the same run:
      the ratio (a)/(b) — the certificate proves every speed, the grid only its points;
  (c) workbench.robustness.robustness: samples/s, against a loop that assembles each sample
      with plants.assemble and calls eigvals (timed on N_NAIVE samples).
-Each time is the best of REPEAT runs.
+Each time is the best of 3 runs (benchmarks/timing.py); the Monte Carlo runs once.
 """
 import platform
 import time
@@ -21,21 +21,11 @@ from plants.realization import system_matrix
 from workbench import as_model
 from workbench.certify import certify
 from workbench.robustness import robustness
+from timing import best
 
 N_GRID = 2000
 N_MC = 100_000
 N_NAIVE = 300
-REPEAT = 3
-
-
-def best(fn, repeat=REPEAT):
-    """Best of ``repeat`` wall-clock runs (s) and the last result."""
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def main():
