@@ -119,7 +119,7 @@ class Certificate:
     def text(self) -> str:
         lo, hi = self.speed_range_m_s
         span = f"{lo:.4g}–{hi:.4g} m/s ({lo / FT:.4g}–{hi / FT:.4g} ft/s)"
-        region = f"Re λ < −{self.decay_rate_1_s:.4g} 1/s"
+        region = _half_plane(self.decay_rate_1_s)
         if self.damping is not None:
             region += f" and damping ratio > {self.damping:.4g}"
         box = "".join(f", {k} ∈ [{a:.4g}, {b:.4g}]" for k, (a, b) in self.params_box.items())
@@ -377,12 +377,17 @@ def _eigen_grid(A_g, U, lo, hi) -> dict:
             "min_damping_at_speed_m_s": float(_speed(U[i, 0], lo, hi))}
 
 
+def _half_plane(alpha) -> str:
+    return "Re λ < 0" if alpha == 0 else f"Re λ < −{alpha:.4g} 1/s"
+
+
 def _grid_violations(grid, alpha, zeta) -> list:
     out = []
     if not grid["max_real_pole_1_s"] < -alpha:
         out.append(f"dense eigenvalue grid: Re λ = {grid['max_real_pole_1_s']:.4g} 1/s at "
-                   f"{grid['max_real_at_speed_m_s']:.4g} m/s is not < −{alpha:.4g} 1/s (no certificate can exist)")
+                   f"{grid['max_real_at_speed_m_s']:.4g} m/s violates {_half_plane(alpha)} "
+                   "(no certificate can exist)")
     if zeta is not None and not grid["min_damping"] > zeta:
         out.append(f"dense eigenvalue grid: damping ratio {grid['min_damping']:.4g} at "
-                   f"{grid['min_damping_at_speed_m_s']:.4g} m/s is not > {zeta:.4g} (no certificate can exist)")
+                   f"{grid['min_damping_at_speed_m_s']:.4g} m/s violates ζ > {zeta:.4g} (no certificate can exist)")
     return out
