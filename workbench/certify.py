@@ -200,7 +200,6 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
     box = _box(params_box, fam["params"])
     names = list(box)
     k = len(names)
-    theta = (1.0 / hi, 1.0 / lo)
 
     corners = np.array(list(itertools.product((0.0, 1.0), repeat=1 + k)))
     levels = [np.linspace(0.0, 1.0, n_grid)] + [np.linspace(0.0, 1.0, BOX_LEVELS)] * k

@@ -22,7 +22,7 @@ import numpy as np
 from plants import ModelError
 from plants.params import field_units
 from plants.realization import system_matrix
-from plants.units import speed_to_si, to_si
+from plants.units import speeds_to_si, to_si
 
 from .lpv import closed_model, with_controller
 from .scoring import damping_ratios
@@ -120,7 +120,7 @@ def robustness(family, controller=None, *, speeds, spread=None, n_samples=100_00
     RobustnessResult
     """
     start = time.perf_counter()
-    V = _speeds(speeds)
+    V = speeds_to_si(speeds, "speeds")
     n_samples = _count(n_samples, "n_samples")
     chunk = _count(chunk, "chunk")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
@@ -164,14 +164,6 @@ def robustness(family, controller=None, *, speeds, spread=None, n_samples=100_00
         nominal={k: getattr(nominal_params, k) for k in names}, samples=samples,
         max_real_1_s=max_real, min_damping=min_damp, fraction_stable=stable.mean(axis=1),
         worst=tuple(worst), expansion_error=err, elapsed_s=time.perf_counter() - start)
-
-
-def _speeds(speeds) -> np.ndarray:
-    vals = [speeds] if isinstance(speeds, (int, float, str)) or not np.iterable(speeds) else list(speeds)
-    out = [speed_to_si(v) for v in vals]
-    if not out or not all(math.isfinite(v) and v > 0 for v in out):
-        raise ModelError(f"speeds = {speeds!r}: expected one or more finite speeds > 0 (m/s)")
-    return np.array(out, dtype=float)
 
 
 def _count(value, name) -> int:

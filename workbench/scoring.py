@@ -24,7 +24,7 @@ import numpy as np
 
 from plants import ModelError
 from plants.realization import system_matrix
-from plants.units import FT, INCH, MPH, speed_to_si
+from plants.units import FT, INCH, MPH, speed_to_si, speeds_to_si
 
 from .curving import steady_curving
 from .effort import actuator_rms
@@ -38,19 +38,6 @@ from .tracking import rms_tracking_error
 
 F_HZ = np.logspace(-1, 2, 1500)
 HUNTING_BAND_HZ = (0.3, 5.0)
-
-
-def _speeds(values, name="speeds"):
-    vals = [values] if isinstance(values, (int, float, str)) else list(values)
-    out = []
-    for v in vals:
-        s = speed_to_si(v)
-        if not (s > 0 and math.isfinite(s)):
-            raise ModelError(f"{name}: {v!r} must be a finite speed > 0 (m/s)")
-        out.append(s)
-    if not out:
-        raise ModelError(f"{name}: give at least one speed")
-    return np.array(out)
 
 
 def damping_ratios(poles) -> np.ndarray:
@@ -146,7 +133,7 @@ def _describe(model, controller) -> dict:
 def stability_over_range(model, speed_range, *, n_grid: int = 600, xtol: float = 0.01) -> dict:
     """Closed-loop stability over ``speed_range`` (m/s): one batched eigenvalue call on an
     ``n_grid`` grid (spectral abscissa and least damping ratio), crossings refined by Brent."""
-    lo, hi = _speeds(speed_range, "speed_range")
+    lo, hi = speeds_to_si(speed_range, "speed_range")
     if not lo < hi:
         raise ModelError(f"speed_range = {speed_range!r}: expected low < high")
     V = np.linspace(lo, hi, n_grid)
@@ -233,8 +220,8 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
     """
     if not isinstance(family, Mapping):
         raise ModelError(f"family: expected a mapping of plants.build arguments, got {type(family).__name__}")
-    V = _speeds(speeds)
-    rng = (1.0, 1.5 * float(V.max())) if speed_range is None else tuple(_speeds(speed_range, "speed_range"))
+    V = speeds_to_si(speeds, "speeds")
+    rng = (1.0, 1.5 * float(V.max())) if speed_range is None else tuple(speeds_to_si(speed_range, "speed_range"))
     scheduled = getattr(controller, "scheduled", False)
     if scheduled:
         from .scheduling import score_scheduled

@@ -220,7 +220,7 @@ def test_box_refuses_a_parameter_that_is_not_multi_affine(baseline):
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(speed_range=(80.0, 5.0)), "0 < V_lo < V_hi"),
-    (dict(speed_range=(0.0, 80.0)), "0 < V_lo < V_hi"),
+    (dict(speed_range=(0.0, 80.0)), "speed = 0.0: must be > 0"),
     (dict(speed_range=(5.0, float("inf"))), "speed"),
     (dict(speed_range=None), "speed_range"),
     (dict(speed_range=(5.0, 80.0), lyapunov="quadratic"), "lyapunov = 'quadratic'"),

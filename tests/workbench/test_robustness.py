@@ -116,7 +116,7 @@ def test_bad_spreads_are_refused(spread, match, baseline):
 
 def test_bad_arguments(baseline):
     fam = dict(params=baseline)
-    with pytest.raises(ModelError, match="speeds"):
+    with pytest.raises(ValueError, match=r"speeds\[1\] = -1.0: must be > 0"):
         robustness(fam, speeds=[50.0, -1.0], n_samples=10)
     with pytest.raises(ModelError, match="n_samples = 0"):
         robustness(fam, speeds=50.0, n_samples=0)
