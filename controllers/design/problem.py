@@ -309,6 +309,25 @@ class DesignProblem:
         self.vehicle_states = tuple(fo.state_names)
 
     # -- blocks used by the synthesis routines ------------------------------------------
+    def vehicle_plant(self, sensors=None) -> ct.StateSpace:
+        """The vehicle alone from the actuators to ``sensors`` (default the problem's), in
+        track-relative coordinates: the path the controller closes.  The rail delays are
+        in the disturbance path only, so this transfer is exact (no Padé) at this speed;
+        an actuator lag, if any, is included."""
+        names = list(self.sensors if sensors is None else sensors)
+        fo = self._fo
+        A, Bu = fo.A, fo.Bu[:, self._act_cols]
+        Cx, _, _, Du = self.vehicle_outputs(names)
+        lag = _lag(self.actuator_lag, len(self.actuators))
+        states = list(fo.state_names)
+        if lag is not None:
+            Aa, Ba, Ca, k = lag
+            A = np.block([[A, Bu @ Ca], [np.zeros((Aa.shape[0], A.shape[0])), Aa]])
+            Cx, Du, Bu = np.hstack([Cx, Du @ Ca]), np.zeros_like(Du), np.vstack([np.zeros_like(Bu), Ba])
+            states += [f"lag_{a}_{j + 1}" for a in self.actuators for j in range(k)]
+        return ct.ss(A, Bu, Cx, Du, inputs=list(self.actuators), outputs=names, states=states,
+                     name="vehicle")
+
     def blocks(self):
         """(A, B1, B2, C1, C2, D11, D12, D21, D22) of :attr:`plant` (SI)."""
         p = self.partition
