@@ -5,6 +5,9 @@ w_k(s) = e^{-s x_k/V} y_rf, for all (V, ω) in one batched LAPACK call.
 """
 from __future__ import annotations
 
+import dataclasses
+import weakref
+
 import numpy as np
 
 from .errors import ModelError, SignalError
@@ -19,12 +22,15 @@ def controller_dofs(model) -> np.ndarray:
     return np.array([model.dofs.index(x) for x in names], dtype=int)
 
 
-def _solve_with_controller(model, ctrl, speeds, omega, inputs, delays):
-    """Eliminate the controller states first: their rows are (sI − A_k) x̃ = Z_kv(s) q
-    with no rail or actuator input, so with A_k = W Λ W⁻¹ (one eigendecomposition) the
-    controller is a frequency-dependent stiffness −Z_vk (sI − A_k)⁻¹ Z_kv(s) on the
-    vehicle's own (small) system, which is then solved as usual."""
-    import dataclasses
+_SPLITS = weakref.WeakKeyDictionary()
+
+
+def _controller_split(model, ctrl):
+    """What the elimination needs of a closed model, computed once per model: the vehicle
+    sub-model, the controller's eigendecomposition and the coupling blocks."""
+    got = _SPLITS.get(model)
+    if got is not None:
+        return got
     n = model.n_dof
     veh = np.setdiff1d(np.arange(n), ctrl)
     for X in (model.M, model.C1):
@@ -33,31 +39,51 @@ def _solve_with_controller(model, ctrl, speeds, omega, inputs, delays):
     if np.any(model.C0[np.ix_(veh, ctrl)]) or not np.array_equal(model.C0[np.ix_(ctrl, ctrl)], np.eye(len(ctrl))):
         raise ModelError("internal: controller rows are not first order")
     Ak = -model.K[np.ix_(ctrl, ctrl)]
-    Kvk = model.K[np.ix_(veh, ctrl)]
-    Kkv, Ckv = model.K[np.ix_(ctrl, veh)], model.C0[np.ix_(ctrl, veh)]
-    s = 1j * np.atleast_1d(np.asarray(omega, dtype=float))
+    blocks = (model.K[np.ix_(veh, ctrl)], model.K[np.ix_(ctrl, veh)], model.C0[np.ix_(ctrl, veh)])
     lam, W = np.linalg.eig(Ak)
+    modal = None
     if np.linalg.cond(W) < 1e9:
         Wi = np.linalg.inv(W)
-        Lm, R0, R1 = Kvk @ W, Wi @ Kkv, Wi @ Ckv
-        inv = 1.0 / (s[:, None] - lam[None, :])                                   # (nω, nk)
-        Xk = inv[:, :, None] * (R0[None] + s[:, None, None] * R1[None])          # (sI − Λ)⁻¹ W⁻¹ Z_kv
-        dZ = -(Lm @ Xk)
-        back = W @ Xk                                                             # x̃ = −(back) q
-    else:
-        Zkk = s[:, None, None] * np.eye(len(ctrl)) - Ak
-        back = np.linalg.solve(Zkk, Kkv[None] + s[:, None, None] * Ckv[None])
-        dZ = -Kvk @ back
+        modal = (lam, W, blocks[0] @ W, Wi @ blocks[1], Wi @ blocks[2])
     sub = dataclasses.replace(
         model, dofs=tuple(model.dofs[i] for i in veh), massless=model.massless[veh],
         M=model.M[np.ix_(veh, veh)], C0=model.C0[np.ix_(veh, veh)], C1=model.C1[np.ix_(veh, veh)],
         K=model.K[np.ix_(veh, veh)], F0=model.F0[veh], F1=model.F1[veh], G=model.G[veh],
         closure=None, outputs={}, U=())
+    got = (veh, Ak, blocks, modal, sub)
+    _SPLITS[model] = got
+    return got
+
+
+def _solve_with_controller(model, ctrl, speeds, omega, inputs, delays):
+    """Eliminate the controller states first: their rows are (sI − A_k) x̃ = Z_kv(s) q
+    with no rail or actuator input, so with A_k = W Λ W⁻¹ (one eigendecomposition) the
+    controller is a frequency-dependent stiffness −Z_vk (sI − A_k)⁻¹ Z_kv(s) on the
+    vehicle's own (small) system, which is then solved as usual."""
+    n = model.n_dof
+    veh, Ak, (Kvk, Kkv, Ckv), modal, sub = _controller_split(model, ctrl)
+    s = 1j * np.atleast_1d(np.asarray(omega, dtype=float))
+    if modal is not None:
+        lam, W, Lm, R0, R1 = modal
+        inv = 1.0 / (s[:, None] - lam[None, :])                                   # (nω, nk)
+        Xk = inv[:, :, None] * (R0[None] + s[:, None, None] * R1[None])          # (sI − Λ)⁻¹ W⁻¹ Z_kv
+        nk, nv = Xk.shape[1:]
+        # one GEMM each instead of n_ω small products
+        dZ = -(Lm @ Xk.transpose(1, 0, 2).reshape(nk, -1)).reshape(nv, len(s), nv).transpose(1, 0, 2)
+
+        def back(Qv):                                                             # x̃ = −back(q)
+            y = np.einsum("wkj,vwji->vwki", Xk, Qv, optimize=True)
+            return np.moveaxis(np.tensordot(W, y, axes=([1], [2])), 0, 2)
+    else:
+        Zkk = s[:, None, None] * np.eye(len(ctrl)) - Ak
+        X = np.linalg.solve(Zkk, Kkv[None] + s[:, None, None] * Ckv[None])
+        dZ = -Kvk @ X
+        back = lambda Qv: X @ Qv
     Qv, d = solve(sub, speeds, omega, inputs, delays=delays, extra_stiffness=dZ)
     Q = np.empty(Qv.shape[:2] + (n,) + Qv.shape[3:], dtype=complex)
     Q[:, :, veh] = Qv
     # (sI − A_k) x̃ + Z_kv q = 0 in the model's sign convention (K_kk = −A_k, K_kv = −B S_q, …)
-    Q[:, :, ctrl] = -(back[None] @ Qv)
+    Q[:, :, ctrl] = -back(Qv)
     return Q, d
 
 

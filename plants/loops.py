@@ -198,17 +198,39 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
                        pm, pmf, dm, alpha, gain, phase, wpk, P, N, Z, Z == N + P)
 
 
-def mu_upper(Mw, *, sweeps: int = 4, iters: int = 48):
+def mu_upper(Mw, *, sweeps: int = 3, iters: int = 30, refine=None):
     """Upper bound of the structured singular value of each M (…, m, m) for a diagonal
     complex perturbation: min over positive diagonal D of σ̄(D M D⁻¹), which is convex in
-    log D (exact for m ≤ 3).  Vectorised over the leading axis: coordinate-wise ternary
-    search on log d_i ∈ [−12, 12], ``sweeps`` passes."""
+    log D (exact for m ≤ 3).  Vectorised over the leading axis: closed form for m = 2;
+    otherwise Osborne balancing of |M|² as a start, then coordinate-wise ternary search on
+    log d_i (``sweeps`` passes) — or, with ``refine = k``, the search only at the k largest
+    balanced bounds (every value returned is still an upper bound)."""
     Mw = np.asarray(Mw)
     m = Mw.shape[-1]
     if m == 1:
         return np.abs(Mw[:, 0, 0])
+    if m == 2:
+        # closed form: D M D⁻¹ keeps det M and changes only the off-diagonal product's split;
+        # σ̄² = (F + √(F² − 4|det|²))/2 grows with F = ‖D M D⁻¹‖²_F, least at d² = |m21|/|m12|
+        a, b, c, d = (np.abs(Mw[:, i, j]) for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+        F = a**2 + d**2 + 2 * b * c
+        det = np.abs(Mw[:, 0, 0] * Mw[:, 1, 1] - Mw[:, 0, 1] * Mw[:, 1, 0])
+        return np.sqrt(0.5 * (F + np.sqrt(np.maximum(F**2 - 4 * det**2, 0.0))))
     ld = np.zeros((Mw.shape[0], m))
+    # start from Osborne balancing of |M|² (minimises ‖D M D⁻¹‖_F), vectorised
+    P2 = np.abs(Mw) ** 2
+    for _ in range(30):
+        d2 = np.exp(2 * ld)
+        rows = (P2 * d2[:, :, None] / d2[:, None, :]).sum(axis=2) - P2[:, np.arange(m), np.arange(m)]
+        cols = (P2 * d2[:, :, None] / d2[:, None, :]).sum(axis=1) - P2[:, np.arange(m), np.arange(m)]
+        ld += 0.25 * np.log(np.where(rows > 0, cols, 1.0) / np.where(rows > 0, rows, 1.0))
+    ld -= ld[:, :1]
     norm = lambda x: np.linalg.norm(np.exp(x)[:, :, None] * Mw * np.exp(-x)[:, None, :], 2, axis=(-2, -1))
+    if refine is not None:                       # an upper bound everywhere, tightened at the peaks
+        bound = norm(ld)
+        top = np.argsort(bound)[-refine:]
+        bound[top] = mu_upper(Mw[top], sweeps=sweeps, iters=iters)
+        return bound
     for _ in range(sweeps if m > 2 else 1):
         for i in range(1, m):
             lo, hi = np.full(len(Mw), -12.0), np.full(len(Mw), 12.0)
@@ -240,7 +262,7 @@ def multiloop_alpha(L, closed_poles, *, omega=None):
         return S - (I - S)                                  # S − T, T = I − S
 
     coarse = w[:: max(1, len(w) // 4000)]
-    mu = mu_upper(st(coarse))
+    mu = mu_upper(st(coarse), refine=8)
     k = int(np.argmax(mu))
     peak, wpk = float(mu[k]), float(coarse[k])
     if 0 < k < len(coarse) - 1:

@@ -14,6 +14,15 @@ from matplotlib.ticker import FuncFormatter, NullFormatter  # noqa: E402
 from plants.units import FT, INCH, MPH  # noqa: E402
 
 
+def _layout(fig, *, wide=False):
+    """Fixed margins (matplotlib's tight_layout costs a full extra draw per figure, which
+    dominated the report's run time)."""
+    if wide:
+        fig.subplots_adjust(left=0.06, right=0.99, bottom=0.15, top=0.86, wspace=0.3)
+    else:
+        fig.subplots_adjust(left=0.14, right=0.97, bottom=0.12, top=0.91)
+
+
 def _plain_log_labels(*axes):
     """Plain tick labels on log axes (mathtext labels are slow to render)."""
     for ax in axes:
@@ -49,24 +58,30 @@ def plot_asd(asd, *, goals=(), asymptotes=True, title=None):
     _plain_log_labels(ax)
     ax.grid(True, lw=0.3)
     ax.legend(handles=ax.get_legend_handles_labels()[0] + unstable, fontsize=7)
-    fig.tight_layout()
+    _layout(fig)
     return fig
 
 
-def plot_root_locus(rl, *, title=None, mark=None):
+def plot_root_locus(rl, *, title=None, mark=None, frame=None):
     """Branches of a :class:`~workbench.RootLocus` in the s-plane; start (o) and end (x)
-    of each branch; ``mark`` = indices of branches to highlight (e.g. hunting modes)."""
+    of each branch.  ``mark`` highlights branches: a list of indices (labelled by
+    ``rl.labels``) or a dict {index: label}; ``frame`` (rad/s) limits the view to
+    |Re s|, |Im s| ≲ frame (the hunting region) instead of the fast real creep poles."""
     fig, ax = plt.subplots(figsize=(6, 5))
+    marks = mark if isinstance(mark, dict) else {b: rl.labels[b] for b in (mark or [])}
     for b in range(rl.poles.shape[1]):
         p = rl.poles[:, b]
-        if np.all(np.abs(p) > 80) and np.all(np.abs(p.imag) < 1e-6):
+        if frame is None and np.all(np.abs(p) > 80) and np.all(np.abs(p.imag) < 1e-6):
             continue                                      # fast real creep poles: off scale
-        hl = mark is not None and b in mark
-        line, = ax.plot(p.real, p.imag, lw=2.0 if hl else 1.0,
-                        label=f"{rl.labels[b]}" if hl else None)
+        hl = b in marks
+        line, = ax.plot(p.real, p.imag, lw=2.0 if hl else 0.8, color=None if hl else "0.6",
+                        label=marks[b] if hl else None, zorder=3 if hl else 1)
         ax.plot(p.real[0], p.imag[0], "o", color=line.get_color(), ms=4)
         ax.plot(p.real[-1], p.imag[-1], "x", color=line.get_color(), ms=5)
     ax.axvline(0, color="k", lw=0.6)
+    if frame is not None:
+        ax.set_xlim(-frame, 0.35 * frame)
+        ax.set_ylim(-0.1 * frame, 1.05 * frame)
     ax.set_xlabel("Re s [1/s]")
     ax.set_ylabel("Im s [rad/s]")
     where = f" at {rl.speed_m_s / MPH:.0f} mph" if rl.speed_m_s else ""
@@ -75,7 +90,7 @@ def plot_root_locus(rl, *, title=None, mark=None):
     ax.grid(True, lw=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7)
-    fig.tight_layout()
+    _layout(fig)
     return fig
 
 
@@ -88,7 +103,7 @@ def plot_stability_map(smap, *, value_label=None, title=None):
     ax.set_xlabel("speed V [ft/s]")
     ax.set_ylabel(value_label or str(smap.param))
     ax.set_title(title or f"Stability map ({smap.mode}); shaded = unstable")
-    fig.tight_layout()
+    _layout(fig)
     return fig
 
 
@@ -106,7 +121,7 @@ def line_figure(curves, *, xlabel, ylabel, title, log=False, hline=None):
     ax.grid(True, lw=0.3)
     ax.legend(fontsize=7)
     _plain_log_labels(ax)
-    fig.tight_layout()
+    _layout(fig)
     return fig
 
 
@@ -161,7 +176,7 @@ def plot_loop(omega, responses, *, title=None):
         ax.grid(True, lw=0.3)
     _plain_log_labels(*axs)
     fig.suptitle(title or "Loop at the actuator: Bode and Nyquist")
-    fig.tight_layout()
+    _layout(fig, wide=True)
     return fig
 
 

@@ -41,7 +41,7 @@ def rail_response(model, output, speeds, omega, *, delays: bool = True, input_na
 
 
 #: total frequencies pole_patch adds per call (split among the poles it keeps)
-PATCH_BUDGET = 12000
+PATCH_BUDGET = 3000
 
 
 def pole_patch(model, speeds, w_lo, w_hi, *, n, theta=1.5, max_damping=None, closed=False):

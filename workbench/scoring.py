@@ -29,11 +29,12 @@ from plants.units import FT, INCH, MPH, speed_to_si, speeds_to_si
 from .curving import steady_curving
 from .effort import actuator_rms
 from .family import as_model
+from .guards import stability_status
 from .margins import fed_actuators, loop_margins, multiloop_disk_margin
 from .modes import modes
 from .power import control_power
 from .ride import acceleration_psd, ride_indices
-from .stability import UNSTABLE_TOL, crossings_on_grid
+from .stability import crossings_on_grid
 from .tracking import rms_tracking_error
 
 F_HZ = np.logspace(-1, 2, 1500)
@@ -150,15 +151,14 @@ def stability_over_range(model, speed_range, *, n_grid: int = 600, xtol: float =
 
 def speed_row(model, V: float, *, margins: bool = True) -> dict:
     """Every per-speed metric of the closed model at speed ``V`` (m/s)."""
-    lam = np.linalg.eigvals(system_matrix(model, V))
     r = {"speed_m_s": float(V), "speed_mph": float(V / MPH), "speed_ft_s": float(V / FT)}
     worst = modes(model, V)[0]
-    stable = bool(lam.real.max() <= UNSTABLE_TOL)
+    ok, status = stability_status(model, [V])
+    stable = bool(ok[0])
     r["stable"] = stable
     r["least_damped"] = {"damping_ratio": worst.damping_ratio, "frequency_hz": worst.frequency_hz,
                          "label": worst.label}
-    r["status"] = ("stable" if stable else
-                   f"unstable (ζ = {worst.damping_ratio:.4g} at {worst.frequency_hz:.3g} Hz, {worst.label})")
+    r["status"] = status[0]
     r["margins"], r["multiloop"] = {}, None
     r["curving_yR_m2"] = r["curving_ymaxR_m2"] = None
     try:
@@ -232,7 +232,7 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
             raise ModelError("family already holds a controller; pass it once")
         fam["controller"] = controller
     model = as_model(fam)
-    desc = _describe(model, controller)
+    desc = _describe(model, fam.get("controller"))
     stab = stability_over_range(model, rng, n_grid=n_grid)
     rows = [speed_row(model, v, margins=margins) for v in V]
     label = name or getattr(controller, "name", None) or desc.get("controller", {}).get("name") or "design"

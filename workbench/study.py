@@ -3,6 +3,7 @@ sections.  Errors name the file, the key path (``controllers[2].eps``) and what 
 expected; unknown keys are errors; warnings (implausible parameters) name them too."""
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import warnings
@@ -18,7 +19,7 @@ from plants.units import speed_to_si
 from . import guards
 
 SECTIONS = ("stability", "root_locus", "map", "asd", "ride", "tracking", "curving", "power",
-            "margins", "comparison", "replication")
+            "margins", "comparison", "designs", "replication")
 
 
 class StudyError(ValueError):
@@ -29,7 +30,7 @@ class StudyError(ValueError):
 DEFAULT_STUDY = {
     "study": {
         "name": "thesis-baseline",
-        "title": "Thesis baseline vehicle: passive, relative steering and passive asymmetric",
+        "title": "Thesis baseline vehicle: passive, relative steering, passive asymmetric, LQG and H2",
         "speeds": ["100 mph", "150 mph", "200 mph"],
         "speed_range": ["1 m/s", "150 m/s"],
         "sections": [s for s in SECTIONS if s != "replication"],
@@ -46,6 +47,8 @@ DEFAULT_STUDY = {
         {"type": "relative_steering", "eps": [1.0, 1.0, 1.0], "trucks": ["rc"]},
         {"type": "passive_asymmetric", "sigma_k": 0.25, "sigma_b": 0.5, "trucks": ["rc"],
          "vehicle": {"preset": "thesis_example_vehicle"}},
+        {"type": "lqg", "ltr": 0.1, "reduce": 0.02, "trucks": ["rc"]},
+        {"type": "h2", "reduce": 0.01, "trucks": ["rc"]},
     ],
 }
 
@@ -60,6 +63,8 @@ class Design:
     controller: dict
     gain_param: str | None          # a scalar the root locus runs over, if any
     gain_value: float | None
+    synthesis: object = None        # the controllers.Design of a designed controller
+    bound: bool = False             # a full-state bound: scored on its design model only
 
 
 @dataclass(frozen=True)
@@ -202,7 +207,7 @@ def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | N
     base = _vehicle(doc.get("vehicle", {"preset": "thesis_baseline"}), where, "vehicle")
     models = _tables(doc, "models", [{"carbody": "lmo", "truck": "rc"}], where)
     ctrls = _tables(doc, "controllers", [{"type": "none"}], where)
-    designs = model_designs(models, ctrls, base, where)
+    designs = model_designs(models, ctrls, base, where, base_dir=base_dir, default_speed=speeds[0])
     goals = _ride_goals(doc.get("ride_goals", []), where, base_dir)
     return Study(name, title, speeds, rng, sections, designs, goals, doc, where)
 
@@ -224,9 +229,15 @@ def _ride_goals(tables, where, base_dir):
     return goals
 
 
+@functools.lru_cache(maxsize=1)
+def _default_study() -> Study:
+    """The embedded default study, parsed (its controllers designed) once per process."""
+    return parse_study(DEFAULT_STUDY)
+
+
 def load_study(path=None) -> Study:
     """Read a study TOML file (UTF-8), or the embedded default when ``path`` is None."""
     if path is None:
-        return parse_study(DEFAULT_STUDY)
+        return _default_study()
     path = Path(path)
     return parse_study(read_toml(path, StudyError, "study file"), str(path), path.parent)

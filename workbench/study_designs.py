@@ -9,6 +9,7 @@ from plants import ParameterError
 from plants.control_law import GAIN_NAMES, GAIN_UNITS
 from plants.units import to_si
 
+from . import study_synthesis as synthesis
 from .study import Design, StudyError, _at, _check_keys, _err, _string, _vehicle
 
 #: Keys each controller type takes besides type, trucks, vehicle and name; (required).
@@ -18,6 +19,8 @@ CONTROLLER_KEYS = {
     "passive_asymmetric": (("sigma_k", "sigma_b", "l_k", "l_b", "K_b0"), ("sigma_k", "sigma_b")),
     "gains": (("gains",), ("gains",)),
 }
+for _kind in synthesis.METHOD_KEYS:                       # designed controllers
+    CONTROLLER_KEYS[_kind] = (synthesis.own_keys(_kind), ("file",) if _kind == "file" else ())
 COMMON_KEYS = ("type", "trucks", "vehicle", "name")
 MODEL_KEYS = ("carbody", "truck", "yaw_secondary", "vehicle", "name")
 
@@ -29,7 +32,7 @@ def _number(c, key, where, path):
     return float(v)
 
 
-def _controller(c, where, path):
+def _controller(c, where, path, base_dir=None):
     """Check one [[controllers]] table; returns (type, trucks, parsed values)."""
     if not isinstance(c, dict):
         raise _err(where, path, f"expected a table, got {type(c).__name__} {c!r}")
@@ -53,6 +56,8 @@ def _controller(c, where, path):
         if t not in plants.TRUCKS:
             raise _err(where, f"{path}.trucks[{k}]", f"unknown truck {t!r}; expected one of {list(plants.TRUCKS)}")
     values = {}
+    if kind in synthesis.METHOD_KEYS:
+        return kind, trucks, synthesis.parse(kind, c, where, path, base_dir)
     if kind == "relative_steering":
         from controllers.steering import eps_triple
         with _at(where, f"{path}.eps"):
@@ -109,9 +114,11 @@ def _model(m, where, path, base):
     return _vehicle(m["vehicle"], where, f"{path}.vehicle", base) if "vehicle" in m else base
 
 
-def model_designs(models, ctrls, base, where) -> list:
-    """Every model × controller whose ``trucks`` include the model's truck."""
-    specs = [_controller(c, where, f"controllers[{j}]") for j, c in enumerate(ctrls)]
+def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44.704) -> list:
+    """Every model × controller whose ``trucks`` include the model's truck; designed
+    controllers are designed here, for each model (at ``design_speed``, default the
+    study's first speed)."""
+    specs = [_controller(c, where, f"controllers[{j}]", base_dir) for j, c in enumerate(ctrls)]
     designs = []
     for i, m in enumerate(models):
         path = f"models[{i}]"
@@ -122,15 +129,28 @@ def model_designs(models, ctrls, base, where) -> list:
             if truck not in trucks:
                 continue
             p = _vehicle(c["vehicle"], where, f"{cpath}.vehicle", mp) if "vehicle" in c else mp
-            with _at(where, cpath):
-                p, gains, gp, gv, label = _build(kind, values, p)
-            fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
-                       yaw_secondary=m.get("yaw_secondary", "parallel"), gains=gains)
+            synth, bound = None, False
+            if kind in synthesis.METHOD_KEYS:
+                fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
+                           yaw_secondary=m.get("yaw_secondary", "parallel"))
+                with _at(where, cpath):
+                    synth, label = synthesis.synthesise(kind, values, fam, default_speed)
+                bound = not synth.implementable
+                gp = gv = None
+                if not bound:
+                    fam["controller"] = synth
+            else:
+                with _at(where, cpath):
+                    p, gains, gp, gv, label = _build(kind, values, p)
+                fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
+                           yaw_secondary=m.get("yaw_secondary", "parallel"), gains=gains)
             with _at(where, path):
-                plants.assemble(**fam)
+                from .family import as_model
+                as_model(fam)
             mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
                                       + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
-            designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv))
+            designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,
+                                  synth, bound))
     if not designs:
         used = sorted({m.get("truck", "rc") for m in models})
         raise StudyError(f"{where}: controllers: the study has no designs: no controller's 'trucks' "

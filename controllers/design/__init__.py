@@ -1,9 +1,13 @@
-"""Controller design on the generalised plant of a :class:`DesignProblem`."""
+"""Controller design on the generalised plant of a :class:`DesignProblem`: classical loop
+shaping, LQR (a bound), Kalman/LQG, H2 and H∞; every design returns a :class:`Design`."""
+from .classical import loop_shaping
+from .hinf import SynthesisError, h2, hinf
 from .lqg import kalman, lqg, lqr
 from .problem import DesignProblem
+from .reduce import reduce_order
 from .result import Design
 from .schedule import SCHEDULE_RULE, ScheduledController
 from .weights import DesignWeights, weights_from
 
 __all__ = ["SCHEDULE_RULE", "Design", "DesignProblem", "DesignWeights", "ScheduledController",
-           "kalman", "lqg", "lqr", "weights_from"]
+           "SynthesisError", "h2", "hinf", "kalman", "loop_shaping", "lqg", "lqr", "reduce_order", "weights_from"]

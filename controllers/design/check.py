@@ -26,6 +26,12 @@ def achieved(problem, K) -> dict:
     Ak, Bk, Ck, Dk = (np.asarray(x, float) for x in (K.A, K.B, K.C, K.D))
     Ak = Ak.reshape(K.nstates, K.nstates)
     A, B, C, D = closed_loop(problem.blocks(), Ak, Bk.reshape(K.nstates, -1), Ck.reshape(-1, K.nstates), Dk)
+    return closed_loop_facts(problem, A, B, C, D)
+
+
+def closed_loop_facts(problem, A, B, C, D) -> dict:
+    """Stability, H2 norm (two ways) and per-output RMS (physical units) of a closed loop
+    (A, B, C, D) from the problem's disturbances to its performance signals."""
     poles = np.linalg.eigvals(A)
     stable = bool(poles.real.max() < 0)
     out = {"closed_loop_stable_design_model": stable,

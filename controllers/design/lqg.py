@@ -13,7 +13,7 @@ import numpy as np
 
 from plants import ModelError
 
-from .check import achieved
+from .check import achieved, closed_loop_facts
 from .result import Design
 from .scaling import scale
 
@@ -70,17 +70,12 @@ def lqr(problem, Q=None, R=None, *, method=None) -> Design:
                  inputs=names, outputs=list(problem.actuators), name="lqr_bound")
     blocks = problem.blocks()
     A, B2 = blocks[0], blocks[2]
-    poles = np.linalg.eigvals(A - B2 @ K)
     info = {"solver": f"python-control lqr ({method or 'default'})", "status": "solved",
             "riccati_residual": riccati_residual(sp.A, sp.B2, Qs, Rs, Ns, Xs),
-            "closed_loop_stable_design_model": bool(poles.real.max() < 0),
-            "max_real_pole_per_s": float(poles.real.max()), "gain": K.tolist(),
+            "gain": K.tolist(),
             "weights": problem.weights.to_dict() if Q is None and R is None else "user Q, R"}
-    if info["closed_loop_stable_design_model"]:
-        from .check import balanced
-        from .norms import h2_frequency, h2_lyapunov
-        Acl, Bcl, Ccl = balanced(A - B2 @ K, blocks[1], blocks[3] - blocks[6] @ K)
-        info["h2_norm"] = {"lyapunov": h2_lyapunov(Acl, Bcl, Ccl), "frequency_integration": h2_frequency(Acl, Bcl, Ccl)}
+    info.update(closed_loop_facts(problem, A - B2 @ K, blocks[1], blocks[3] - blocks[6] @ K,
+                                  blocks[5] - blocks[6] @ np.zeros((K.shape[0], blocks[1].shape[1]))))
     return Design(ctrl, "lqr", problem, info, implementable=False, name="LQR bound (full state + rail)")
 
 

@@ -62,9 +62,9 @@ def test_stability_text_against_the_thesis(capsys, baseline):
     assert _direct_abscissa(baseline, "lmo", v - 0.02) < 0 < _direct_abscissa(baseline, "lmo", v + 0.02)
     assert re.search(r"  100 mph: stable; least damped 0\.927 Hz, ζ = 0\.0435 \(primary hunting\)", out)
     assert re.search(r"  200 mph: stable; ", out)                # 89.41 m/s, just below V_c
-    code, out, _ = run(capsys, "stability", "--design", "4")     # RC-RPB: V_c 280 ft/s (§9.2)
+    code, out, _ = run(capsys, "stability", "--design", "RC-RPB, passive")     # RC-RPB: V_c 280 ft/s (§9.2)
     assert re.search(r"  200 mph: unstable; least damped [\d.]+ Hz, ζ = -0\.\d+", out)
-    data = json.loads(run(capsys, "stability", "--json", "--design", "4")[1])[0]
+    data = json.loads(run(capsys, "stability", "--json", "--design", "RC-RPB, passive")[1])[0]
     assert data["speeds"][2]["stable"] is False and data["speeds"][2]["status"].startswith("unstable (ζ = -")
 
 
@@ -72,9 +72,9 @@ def test_stability_text_against_the_thesis(capsys, baseline):
 def test_sweep_directions_against_direct_poles(capsys, baseline, speeds):
     """RPB with ε = (1, 1, 0) loses, regains and loses stability as speed rises (§9.4); the
     text and the JSON say so for an ascending and a descending --speeds, and every cell's
-    direction agrees with the plant's own poles at the cell's ends.  (Design 6 is the
+    direction agrees with the plant's own poles at the cell's ends.  (The design is the
     RC-RPB with ε = (1, 1, 1); sweeping ε3 from 0 gives (1, 1, 0).)"""
-    code, out, _ = run(capsys, "sweep", "--design", "6", "--param", "eps3", "--values", "0:0.001:2",
+    code, out, _ = run(capsys, "sweep", "--design", "RC-RPB, steering ε=(1, 1, 1)", "--param", "eps3", "--values", "0:0.001:2",
                        "--speeds", speeds, "--mode", "full")
     assert code == 0
     row = next(ln for ln in out.splitlines() if ln.startswith("  eps3 = 0 (dimensionless): "))
@@ -85,7 +85,7 @@ def test_sweep_directions_against_direct_poles(capsys, baseline, speeds):
     for way, lo, hi in cells:
         a, b = (_direct_abscissa(baseline, "rpb", float(x), g) for x in (lo, hi))
         assert (a < 0 < b) if way == "loses" else (b < 0 < a)
-    data = json.loads(run(capsys, "sweep", "--json", "--design", "6", "--param", "eps3", "--values",
+    data = json.loads(run(capsys, "sweep", "--json", "--design", "RC-RPB, steering ε=(1, 1, 1)", "--param", "eps3", "--values",
                           "0:0.001:2", "--speeds", speeds, "--mode", "full")[1])[0]
     assert [c["direction"] for c in data["boundary"][0]["changes"]] == ["loses", "regains", "loses"]
     assert data["columns_unit"] == "m/s"
@@ -125,9 +125,9 @@ def test_asd_text_rms_is_in_g(capsys, baseline):
 
 
 def test_asd_unstable_speed_and_band_independent_indices(capsys):
-    code, out, _ = run(capsys, "asd", "--design", "4")                          # RC-RPB passive
+    code, out, _ = run(capsys, "asd", "--design", "RC-RPB, passive")                          # RC-RPB passive
     assert re.search(r"  200 mph: unstable \(ζ = -0\.\d+ at 1\.\d+ Hz\): no ASD or ride indices", out)
-    data = json.loads(run(capsys, "asd", "--json", "--design", "4")[1])[0]
+    data = json.loads(run(capsys, "asd", "--json", "--design", "RC-RPB, passive")[1])[0]
     assert data["ride"]["rms_g"][2] is None and data["peak_hz"][2] is None
     # --fmin/--fmax that miss the ISO and Sperling bands: the indices are those of the full band
     narrow = json.loads(run(capsys, "asd", "--json", "--design", "0", "--fmin", "1", "--fmax", "3")[1])[0]
@@ -136,7 +136,7 @@ def test_asd_unstable_speed_and_band_independent_indices(capsys):
 
 
 def test_margins(capsys):
-    code, out, _ = run(capsys, "margins", "--json", "--design", "1")
+    code, out, _ = run(capsys, "margins", "--json", "--design", "RC-LMO, steering ε=(1, 0, 0)")
     m = json.loads(out)[0]["margins"][0]
     api = workbench.loop_margins(dict(params=plants.thesis_baseline(), eps=(1, 0, 0)), 100 * MPH, "T_bc")
     assert code == 0 and m["gain_margin_upper"] == pytest.approx(api.gain_margin_upper)
@@ -187,7 +187,7 @@ def test_bad_study_file(tmp_path, capsys, text, where, sub):
     (["asd", "--fmin", "5", "--fmax", "1"], "--fmin 5 Hz / --fmax 1 Hz: expected --fmin below --fmax"),
     (["asd", "--location", "zz"], "--location 'zz': expected an acceleration output"),
     (["asd", "--location", "y_c"], "--location 'y_c': expected an acceleration output"),
-    (["asd", "--design", "99"], "--design '99': expected an index 0–9"),
+    (["asd", "--design", "99"], "--design '99': expected an index 0–13"),
     (["sweep", "--values", "0:1"], "--values '0:1': expected LOW:HIGH:COUNT"),
     (["sweep", "--values", "0:1:1e8"], "--values '0:1:1e8': 100,000,000 points exceeds the limit of 100,000"),
     (["sweep", "--values", "nan:1:3"], "--values 'nan:1:3': LOW and HIGH must be finite numbers"),

@@ -121,11 +121,13 @@ def test_best_marker_is_the_lowest_stable_value(default_report):
         stable = [r for r in rows if r[1] == "yes"]
         assert stable and all(r[3] == "—" for r in rows if r[1] == "**no**")
         for col in range(3, len(head)):
-            vals = [float(r[col].strip("*")) for r in stable]
-            bold = [float(r[col].strip("*")) for r in stable if r[col].startswith("**")]
+            size = abs if head[col].startswith("power") else (lambda x: x)      # power: least |P|
+            vals = [size(float(r[col].strip("*"))) for r in stable]
+            bold = [size(float(r[col].strip("*"))) for r in stable if r[col].startswith("**")]
             assert bold and set(bold) == {min(vals)}, (speed, head[col])
-            assert [r[col].startswith("**") for r in stable] == [float(r[col].strip("*")) == min(vals) for r in stable]
-        power = [r for r in stable if r[-1] == "**0**"]
+            assert [r[col].startswith("**") for r in stable] == [
+                size(float(r[col].strip("*"))) == min(vals) for r in stable]
+        power = [r for r in stable if r[head.index("power [hp] (best: least in size)")] == "**0**"]
         assert {r[0].split(", ")[1] for r in power} == {"passive"}
 
 

@@ -1,117 +1,96 @@
-"""Markdown + PNG report of a study: per design, then a comparison across designs."""
+"""Markdown + PNG report of a study: per design, then a comparison across designs.
+
+Every number of a design comes from its scorecard (:func:`workbench.scoring.score`), the
+one scoring path for thesis laws and designed controllers alike; the figures are views
+drawn from the analyses themselves."""
 from __future__ import annotations
 
 import json
 import math
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+import control as ct
 import numpy as np
 
 from plants.control_law import GAIN_UNITS
-from plants.params import field_units
+from plants.units import FT, INCH, MPH
 
 from .. import plotting
 from ..curving import steady_curving
 from ..family import as_model
 from ..maps import stability_map
-from ..margins import broken_loop, loop_margins, siso_response
-from ..power import control_power
+from ..margins import broken_loop, siso_response
+from ..modes import modes
 from ..progress import Progress
-from ..ride import acceleration_psd, ride_indices
+from ..ride import acceleration_psd
 from ..rootlocus import root_locus
-from ..stability import critical_speeds, spectral_abscissa
+from ..scoring import damping_ratios, score
+from ..stability import spectral_abscissa
 from ..tracking import rms_tracking_error
+from .comparison import bounds_md, comparison_md
+from .markdown import fmt, provenance_md, slug, table
+from .saved import controller_files
 from .writer import staged_directory
 
-MPH, FT, INCH = 0.44704, 0.3048, 0.0254
 F_HZ = np.logspace(-1, 2, 2000)
 LOOP_W = np.logspace(-1, 3, 4000)
-
-
-def fmt(x, sig=4):
-    """Deterministic number formatting (significant digits, '—' for missing)."""
-    if x is None or (isinstance(x, float) and not math.isfinite(x)):
-        return "—"
-    if isinstance(x, (bool, np.bool_)):
-        return "yes" if x else "no"
-    x = float(x)
-    if x == 0:
-        return "0"
-    return f"{x:.{sig}g}"
-
-
-def _slug(text):
-    keep = "".join(c if c.isalnum() else "-" for c in text.lower())
-    return "-".join(p for p in keep.split("-") if p)
-
-
-def _table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(out)
+#: report keys of the per-speed table location: rear carbody end on the RPB (where the
+#: thesis's hunting is larger), the centre on the LMO
+TABLE_KEYS = ("asd_peak_hz", "asd_peak_g2_per_hz", "rms_g", "iso_awd_m_s2", "iso_comfort", "sperling_wz")
 
 
 def analyze(design, study):
-    """All numbers of one design (plain dict, JSON-able) and its figures' source objects."""
+    """All numbers of one design (plain dict, JSON-able: its scorecard plus the report's
+    table columns) and the objects its figures are drawn from."""
     model = as_model(design.family)
-    te_out = "te" if "te" in model.outputs else "te2"
     loc = "a_c" if model.config["carbody"] == "lmo" else "a_c2"
-    V = np.array(study.speeds)
+    sc = score(design.family, speeds=list(study.speeds), speed_range=study.speed_range, name=design.name)
+    st = sc.stability
     res = {"name": design.name, "config": {k: v for k, v in model.config.items() if k != "gains"},
-           "gains": model.config["gains"], "location": loc}
-    cs = critical_speeds(model, study.speed_range)
-    res["critical"] = cs.to_dict()
-    asd = acceleration_psd(model, F_HZ, V, location=loc)
-    stable = asd.stable                       # one rule: no ride, tracking or power number where unstable
-    res["stable"] = [bool(s) for s in stable]
-    objs = {"critical": cs, "model": model}
+           "gains": model.config["gains"], "location": loc, "description": sc.description,
+           "critical": {"speed_range_m_s": list(sc.speed_range_m_s), "stable_at_start": st["stable_at_start"],
+                        "crossings": st["crossings"]},
+           "stability": st}
     rows = []
-    ri = ride_indices(asd)
-    fpk, ppk = asd.peak((0.3, 5.0))
-    cp = control_power(model, V)
-    curv = steady_curving(model, V) if not (model.config["yaw_secondary"] == "series") else None
-    for i, v in enumerate(V):
-        r = {"speed_m_s": float(v), "stable": bool(stable[i]), "status": asd.status[i]}
-        if stable[i]:
-            r.update(asd_peak_hz=float(fpk[i]), asd_peak_g2_per_hz=float(ppk[i]),
-                     rms_g=float(ri.rms_g[i]), iso_awd_m_s2=float(ri.iso_awd_m_s2[i]),
-                     iso_comfort=ri.iso_comfort[i], sperling_wz=float(ri.sperling_wz[i]),
-                     rms_te_in=float(rms_tracking_error(model, [v], output=te_out).rms_inch[0]),
-                     control_power_hp=float(cp.hp[i]))
-        if curv is not None:
-            r["curving_yR_m2"] = {s: float(curv.yR[s][i]) for s in curv.trucks}
-            r["curving_ymaxR_m2"] = {s: float(curv.y_max_R[s][i]) for s in curv.trucks}
-        rows.append(r)
+    for r in sc.rows:
+        row = dict(r)
+        if r["stable"]:
+            row.update({k: r["ride"][loc][k] for k in TABLE_KEYS})
+            row["rms_te_in"] = max(r["rms_te_m"].values()) / INCH
+        rows.append(row)
     res["speeds"] = rows
-    objs.update(asd=asd, curving=curv)
-    # tracking error against speed, over the stable part of the speed range
-    Vt = np.linspace(max(study.speed_range[0], 5.0), study.speed_range[1], 12)
+    res["stable"] = [r["stable"] for r in rows]
+    if design.synthesis is not None:
+        res["design"] = {"method": design.synthesis.method, "info": design.synthesis.info,
+                         "speed_m_s": design.synthesis.speed_m_s}
+    V = np.array(study.speeds)
+    asd = acceleration_psd(model, F_HZ, V, location=loc)
+    objs = {"model": model, "asd": asd}
+    objs["curving"] = None if model.config["yaw_secondary"] == "series" else True
+    Vt = np.linspace(max(study.speed_range[0], 5.0), study.speed_range[1], 8)
     Vt = Vt[spectral_abscissa(model, Vt) < -1e-3]
+    te_out = "te" if "te" in model.outputs else "te2"
     objs["tracking"] = rms_tracking_error(model, Vt, output=te_out) if len(Vt) else None
-    # margins at the yaw-torque actuator for controlled designs
-    act = "T_bc" if "T_bc" in model.actuators else "T_bc1"
-    if any(np.any(u[model.actuators.index(act)]) for u in model.U):
-        res["margins"] = [loop_margins(model, v, act).to_dict() for v in V]
-        objs["loops"] = [broken_loop(model, v, act)[0] for v in V]
-        objs["actuator"] = act
+    fed = sc.description["fed_actuators"]
+    objs["loops"] = {(a, v): broken_loop(model, v, a)[0] for a in fed for v in V
+                     if sc.row(v)["stable"]}
     return res, objs
 
 
-def _figures(design, res, objs, study, figdir, slug):
+def _figures(design, res, objs, study, figdir, name):
     """Draw and save the design's figures; returns {key: relative path}."""
     out = {}
     model, V = objs["model"], np.array(study.speeds)
 
     def put(key, fig):
-        name = f"{slug}-{key}.png"
-        plotting.save(fig, figdir / name)
-        out[key] = f"figures/{name}"
+        fname = f"{name}-{key}.png"
+        plotting.save(fig, figdir / fname)
+        out[key] = f"figures/{fname}"
 
     sec = set(study.sections)
     if "root_locus" in sec:
         _root_loci(design, study, V, put)
-    if "map" in sec:
+    if "map" in sec and design.synthesis is None:
         _map(design, put)
     if "asd" in sec:
         put("asd", plotting.plot_asd(objs["asd"], goals=study.ride_goals,
@@ -121,26 +100,59 @@ def _figures(design, res, objs, study, figdir, slug):
     if "curving" in sec and objs["curving"] is not None:
         Vc = np.linspace(0.5, study.speed_range[1], 60)
         put("curving", plotting.plot_curving({design.name: steady_curving(model, Vc)}))
-    if "margins" in sec and objs.get("loops"):
+    if "margins" in sec and objs["loops"]:
         put("loop", plotting.plot_loop(
-            LOOP_W, {f"{v / MPH:.0f} mph": siso_response(L, LOOP_W) for v, L in zip(V, objs["loops"])},
-            title=f"{design.name}: loop broken at {objs['actuator']}"))
+            LOOP_W, {f"{a} {v / MPH:.0f} mph": siso_response(L, LOOP_W) for (a, v), L in objs["loops"].items()},
+            title=f"{design.name}: each loop broken at its actuator"))
     return out
+
+
+def hunting_branches(rl, model, *, n=4, max_hz=20.0):
+    """{branch: label} of the lightly damped oscillatory branches (hunting and yaw modes),
+    each labelled by its mode's energy split where it is least damped, and a frame (rad/s)."""
+    pick = []
+    for b in range(rl.poles.shape[1]):
+        p = rl.poles[:, b]
+        if not np.any(np.abs(p.imag) > 1e-6) or np.abs(p.imag).max() > 2 * np.pi * max_hz:
+            continue
+        z = damping_ratios(p)
+        pick.append((float(z.min()), b, int(np.argmin(z))))
+    pick.sort()
+    marks = {}
+    for _, b, k in pick[:n]:
+        v = rl.values[k] if rl.param == "speed" else rl.speed_m_s
+        lam = rl.poles[k, b]
+        near = min(modes(model, v), key=lambda m: min(abs(m.pole - lam), abs(m.pole.conjugate() - lam)))
+        marks[b] = near.label
+    top = max([np.abs(rl.poles[:, b].imag).max() for b in marks] or [2 * np.pi])
+    return marks, 2.5 * top
 
 
 def _root_loci(design, study, V, put):
     Vl = np.linspace(study.speed_range[0], study.speed_range[1], 80)
     rl = root_locus(design.family, "speed", Vl)
-    hunting = [b for b in range(rl.poles.shape[1]) if "hunting" in rl.labels[b] or "yaw" in rl.labels[b]]
-    osc = [b for b in hunting if np.any(np.abs(rl.poles[:, b].imag) > 1e-6)]
-    put("rootlocus-speed", plotting.plot_root_locus(rl, mark=osc[:4], title=f"{design.name}: poles against speed"))
+    model = as_model(design.family)
+    marks, frame = hunting_branches(rl, model)
+    put("rootlocus-speed", plotting.plot_root_locus(
+        rl, mark=marks, frame=frame, title=f"{design.name}: poles against speed (hunting region)"))
     if design.gain_param:
         g = np.linspace(0.0, max(2.0, 2 * design.gain_value), 60)
         rg = root_locus(design.family | {"gains": None, "eps": tuple(design.controller["eps"])},
                         design.gain_param, g, speed=V[0])
-        osc = [b for b in range(rg.poles.shape[1]) if np.any(np.abs(rg.poles[:, b].imag) > 1e-6)]
-        put("rootlocus-gain", plotting.plot_root_locus(rg, mark=osc[:4],
-                                                       title=f"{design.name}: poles against ε1 at {V[0] / MPH:.0f} mph"))
+        marks, frame = hunting_branches(rg, model)
+        put("rootlocus-gain", plotting.plot_root_locus(
+            rg, mark=marks, frame=frame, title=f"{design.name}: poles against ε1 at {V[0] / MPH:.0f} mph"))
+    elif design.synthesis is not None and design.synthesis.method == "loop_shaping":
+        K = design.synthesis.controller
+        Vd = design.synthesis.speed_m_s
+        scaled = lambda f: design.family | {"controller": ct.ss(
+            K.A, K.B, f * np.asarray(K.C), f * np.asarray(K.D), inputs=list(K.input_labels),
+            outputs=list(K.output_labels), states=list(K.state_labels), name=K.name)}
+        rg = root_locus(design.family, scaled, np.linspace(0.0, 3.0, 61), speed=Vd)
+        marks, frame = hunting_branches(rg, model)
+        put("rootlocus-gain", plotting.plot_root_locus(
+            rg, mark=marks, frame=frame,
+            title=f"{design.name}: poles against the loop gain (× design gain) at {Vd / MPH:.0f} mph"))
 
 
 def _map(design, put):
@@ -158,13 +170,44 @@ def _map(design, put):
     put("map", plotting.plot_stability_map(smap, value_label=label, title=f"{design.name}: stability map"))
 
 
-def _design_md(res, figs, study):
+def _controller_md(res, files):
+    d = res["description"].get("controller")
+    if d is None:
+        if res["gains"]:
+            return ["Controller: the thesis law as gains " + ", ".join(
+                f"{k} = {fmt(v)} {GAIN_UNITS[k]}" for k, v in res["gains"].items()) + "."]
+        return ["No controller (passive)."]
+    md = [f"Controller: {d['method']}, {d['states']} states, sensors {', '.join(d['sensors'])} → "
+          f"actuators {', '.join(d['actuators'])}."]
+    info = res.get("design", {}).get("info", {})
+    if info:
+        bits = [f"solver {info.get('solver', '—')} ({info.get('status', '—')})"]
+        if res["design"]["speed_m_s"]:
+            bits.append(f"design speed {fmt(res['design']['speed_m_s'] / MPH, 3)} mph")
+        if "h2_norm" in info:
+            h = info["h2_norm"]
+            bits.append(f"H2 norm on the design model {fmt(h['lyapunov'], 6)} (Lyapunov) / "
+                        f"{fmt(h['frequency_integration'], 6)} (frequency integration)")
+        if "gamma_recomputed" in info:
+            g = info["gamma_recomputed"]
+            bits.append(f"γ = {fmt(info['gamma_solver'], 5)} (solver), ‖T_zw‖∞ = {fmt(g['slicot_ab13dd'], 6)} "
+                        f"(AB13DD) / {fmt(g['frequency_sweep'], 6)} (sweep)")
+        if "spec_met" in info:
+            bits.append(f"{info['spec']}: {'met' if info['spec_met'] else 'NOT met'} "
+                        f"(slack {fmt(info['spec_slack'], 3)} dB/deg)")
+        if info.get("note"):
+            bits.append(info["note"])
+        md.append("Design: " + "; ".join(bits) + ".")
+    if res["name"] in files:
+        md.append(f"Saved: [`{files[res['name']]}`]({files[res['name']]}) (u = K y, plant signal names).")
+    return [" ".join(md)]
+
+
+def _design_md(res, figs, study, files):
     md = [f"## {res['name']}", ""]
     cfg = res["config"]
     md.append(f"Model: {cfg['carbody'].upper()} carbody, {cfg['truck'].upper()} truck, "
-              f"K-B-{cfg['yaw_secondary']} yaw secondary. "
-              + ("Gains: " + ", ".join(f"{k} = {fmt(v)} {GAIN_UNITS[k]}" for k, v in res["gains"].items())
-                 if res["gains"] else "No controller gains."))
+              f"K-B-{cfg['yaw_secondary']} yaw secondary. " + _controller_md(res, files)[0])
     md.append("")
     sec = set(study.sections)
     cs = res["critical"]
@@ -173,14 +216,18 @@ def _design_md(res, figs, study):
     md.append(f"### Critical speeds ({fmt(cs['speed_range_m_s'][0])}–{fmt(cs['speed_range_m_s'][1])} m/s;"
               f" stable at the low end: {fmt(cs['stable_at_start'])})")
     md.append("")
-    md.append(_table(["V [m/s]", "V [ft/s]", "V [mph]", "stability", "mode", "f [Hz]"], rows)
+    md.append(table(["V [m/s]", "V [ft/s]", "V [mph]", "stability", "mode", "f [Hz]"], rows)
               if rows else "No stability change in the range.")
     md.append("")
-    if {"root_locus", "map"} & sec:
+    st = res["stability"]
+    md.append(f"Least damping ratio over the range: ζ = {fmt(st['least_damping'])} at "
+              f"{fmt(st['least_damping_speed_m_s'])} m/s ({st['grid_points']}-point grid, closed loop).")
+    md.append("")
+    if {"root_locus", "map"} & sec and figs.keys() & {"rootlocus-speed", "rootlocus-gain", "map"}:
         md.append("### Root loci and stability map")
         md.append("")
-    for key, cap in (("rootlocus-speed", "poles against speed (hunting modes highlighted)"),
-                     ("rootlocus-gain", "poles against the controller gain ε1"),
+    for key, cap in (("rootlocus-speed", "closed-loop poles against speed, framed on the hunting region"),
+                     ("rootlocus-gain", "poles against the controller gain"),
                      ("map", "stability map (shaded: unstable)")):
         if key in figs:
             md.append(f"![{cap}]({figs[key]})")
@@ -189,7 +236,7 @@ def _design_md(res, figs, study):
         md += _ride_md(res, figs)
     if {"tracking", "curving", "power"} & sec:
         md += _tracking_md(res, figs)
-    if "margins" in sec and res.get("margins"):
+    if "margins" in sec and any(r["margins"] for r in res["speeds"]):
         md += _margins_md(res, figs)
     return md
 
@@ -205,8 +252,10 @@ def _ride_md(res, figs):
                          fmt(r["rms_g"]), fmt(r["iso_awd_m_s2"]), r["iso_comfort"], fmt(r["sperling_wz"], 3)])
         else:
             rows.append([fmt(r["speed_m_s"] / MPH, 3), r["status"], "", "", "", "", ""])
-    md.append(_table(["V [mph]", "ASD peak 0.3–5 Hz [Hz]", "peak [g²/Hz]", "RMS 0.3–30 Hz [g]",
-                      "ISO 2631 a_w [m/s²]", "ISO wording", "Sperling W_z"], rows))
+    md.append(f"At {res['location']}.")
+    md.append("")
+    md.append(table(["V [mph]", "ASD peak 0.3–5 Hz [Hz]", "peak [g²/Hz]", "RMS 0.3–30 Hz [g]",
+                     "ISO 2631 a_w [m/s²]", "ISO wording", "Sperling W_z"], rows))
     md.append("")
     return md
 
@@ -219,36 +268,43 @@ def _tracking_md(res, figs):
             md.append("")
     rows = []
     for r in res["speeds"]:
-        yR = r.get("curving_yR_m2", {})
+        yR = r.get("curving_yR_m2") or {}
         curv = ", ".join(f"{('truck ' + s + ': ') if s else ''}{fmt(v / (INCH * FT))}" for s, v in yR.items())
         if r["stable"]:
+            eff = ", ".join(f"{k} {fmt(v['value'])} {v['unit']}" for k, v in r["rms_effort"].items())
             rows.append([fmt(r["speed_m_s"] / MPH, 3), fmt(r["rms_te_in"]), curv or "—",
-                         fmt(r["control_power_hp"])])
+                         fmt(r["control_power_hp"]), eff or "—"])
         else:
-            rows.append([fmt(r["speed_m_s"] / MPH, 3), r["status"], curv or "—", "—"])
-    md.append(_table(["V [mph]", "RMS tracking error [in]", "steady curving y_b·R [in·ft]",
-                      "control power 0.3–30 Hz [hp]"], rows))
+            rows.append([fmt(r["speed_m_s"] / MPH, 3), r["status"], curv or "—", "—", "—"])
+    md.append(table(["V [mph]", "RMS tracking error [in]", "steady curving y_b·R [in·ft]",
+                     "control power 0.3–30 Hz [hp]", "RMS effort 0.1–50 Hz"], rows))
     md.append("")
     return md
 
 
 def _margins_md(res, figs):
-    md = ["### Loop margins at the actuator", ""]
+    md = ["### Loop margins at each actuator", ""]
     rows = []
-    for m in res["margins"]:
-        pnz = f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}"
-        if not m["closed_loop_stable"]:
-            rows.append([fmt(m["speed_m_s"] / MPH, 3), m["verdict"], "—", "—", "—", "—", "0", pnz,
-                         fmt(m["nyquist_consistent"])])
-            continue
-        rows.append([fmt(m["speed_m_s"] / MPH, 3), _gm(m, "upper"), _gm(m, "lower"),
-                     fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
-                     fmt(m["disk_alpha"]), pnz, fmt(m["nyquist_consistent"])])
-    md.append(_table(["V [mph]", "GM upper (factor, at)", "GM lower (factor, at)", "PM [deg]",
-                      "ω_gc [rad/s]", "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
+    for r in res["speeds"]:
+        for m in r["margins"].values():
+            pnz = f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}"
+            if not m["closed_loop_stable"]:
+                rows.append([fmt(m["speed_m_s"] / MPH, 3), m["actuator"], m["verdict"], "—", "—", "—", "—", "0",
+                             pnz, fmt(m["nyquist_consistent"])])
+                continue
+            rows.append([fmt(m["speed_m_s"] / MPH, 3), m["actuator"], _gm(m, "upper"), _gm(m, "lower"),
+                         fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
+                         fmt(m["disk_alpha"]), pnz, fmt(m["nyquist_consistent"])])
+    md.append(table(["V [mph]", "actuator", "GM upper (factor, at)", "GM lower (factor, at)", "PM [deg]",
+                     "ω_gc [rad/s]", "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
     md.append("")
+    ml = [(r["speed_m_s"], r["multiloop"]) for r in res["speeds"] if r.get("multiloop")]
+    if ml:
+        md.append("Multi-loop disk margin (simultaneous changes at every actuator): " + "; ".join(
+            f"{fmt(v / MPH, 3)} mph α = {fmt(m['disk_alpha'], 3)}" for v, m in ml) + ".")
+        md.append("")
     if "loop" in figs:
-        md += [f"![Bode and Nyquist of the loop at each speed]({figs['loop']})", ""]
+        md += [f"![Bode and Nyquist of each loop at each speed]({figs['loop']})", ""]
     return md
 
 
@@ -261,100 +317,43 @@ def _gm(m, side):
     return f"{fmt(g)} ({fmt(20 * math.log10(g), 3)} dB, {at})"
 
 
-COMPARE = [("ASD peak [g²/Hz]", "asd_peak_g2_per_hz", min), ("RMS [g]", "rms_g", min),
-           ("ISO a_w [m/s²]", "iso_awd_m_s2", min), ("Sperling W_z", "sperling_wz", min),
-           ("RMS TE [in]", "rms_te_in", min), ("power [hp]", "control_power_hp", min)]
-
-
-def _comparison_md(results, study):
-    md = ["## Comparison of designs", "",
-          "Best value per column in **bold** (lowest; unstable designs excluded). Critical speed: "
-          "the first loss of stability in the study's speed range.", ""]
-    for i, v in enumerate(study.speeds):
-        md.append(f"### {fmt(v / MPH, 3)} mph ({fmt(v)} m/s)")
-        md.append("")
-        best = {}
-        for _, key, pick in COMPARE:
-            vals = [r["speeds"][i][key] for r in results if r["speeds"][i]["stable"]]
-            best[key] = pick(vals) if vals else None
-        rows = []
-        for r in results:
-            s = r["speeds"][i]
-            first = None
-            c = r["critical"]
-            if not c["stable_at_start"]:
-                first = c["speed_range_m_s"][0]
-            else:
-                loss = [x["speed_m_s"] for x in c["crossings"] if x["direction"] == "loses"]
-                first = loss[0] if loss else None
-            row = [r["name"], "yes" if s["stable"] else "**no**", fmt(first) if first else "none"]
-            for _, key, _ in COMPARE:
-                if not s["stable"]:
-                    row.append("—")
-                else:
-                    txt = fmt(s[key])
-                    row.append(f"**{txt}**" if best[key] is not None and s[key] == best[key] else txt)
-            rows.append(row)
-        md.append(_table(["design", "stable", "V_c [m/s]"] + [h for h, _, _ in COMPARE], rows))
-        md.append("")
-    return md
-
-
-def _provenance_md(study):
-    try:
-        ver = version("railwb")
-    except PackageNotFoundError:
-        ver = "unknown"
-    md = ["## Provenance", "", f"- workbench (railwb) version {ver}",
-          f"- study `{study.name}` from `{study.origin}`, SHA-256 `{study.digest}`",
-          f"- speeds: {', '.join(fmt(v / MPH, 3) + ' mph' for v in study.speeds)}; critical-speed range "
-          f"{fmt(study.speed_range[0])}–{fmt(study.speed_range[1])} m/s",
-          "- rail input Φ = A·V/ω², A = 1.2566e-6 ft (Eq. 3.11.3), single-sided per rad/s",
-          "- ride goals: " + ("; ".join(f"{g.name} ({g.provenance})" for g in study.ride_goals) or "none given"),
-          ""]
-    seen, units = [], field_units()
-    for d in study.designs:
-        p = d.family["params"]
-        if p not in seen:
-            seen.append(p)
-    for k, p in enumerate(seen):
-        users = [d.name for d in study.designs if d.family["params"] == p]
-        md.append(f"Parameter set {k + 1} (used by: {'; '.join(users)}):")
-        md.append("")
-        md.append(_table(["parameter", "value (SI)", "unit"],
-                         [[n, fmt(v, 6), units[n] or "–"] for n, v in p.to_dict().items() if v is not None]))
-        md.append("")
-    return md
-
-
 def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) -> Path:
     """Compute every design of ``study`` and write ``report.md``, ``numbers.json`` and
-    ``figures/*.png`` into ``out_dir`` (safely, see :mod:`workbench.report.writer`).
-    The Markdown is byte-identical for the same study unless ``timestamp`` is given.
-    A study whose sections include 'replication' writes the thesis replication report."""
+    ``figures/*.png`` (and, with the 'designs' section, ``controllers/*.mat``) into
+    ``out_dir`` (safely, see :mod:`workbench.report.writer`).  The Markdown is
+    byte-identical for the same study unless ``timestamp`` is given.  A study whose
+    sections include 'replication' writes the thesis replication report."""
     if "replication" in study.sections:
         from .replication import write_replication
         return write_replication(study, out_dir, force=force, progress=progress)
     with staged_directory(out_dir, force=force) as tmp:
         figdir = tmp / "figures"
         figdir.mkdir()
-        results, md_designs = [], []
+        files = controller_files(study, tmp) if "designs" in study.sections else {}
+        results, md_designs, bounds = [], [], []
+        scored = [d for d in study.designs if not d.bound]
         with Progress(len(study.designs), f"report {study.name}", progress) as bar:
-            for d in study.designs:
+            for d in scored:
                 res, objs = analyze(d, study)
-                figs = _figures(d, res, objs, study, figdir, _slug(d.name))
+                figs = _figures(d, res, objs, study, figdir, slug(d.name))
                 results.append(res)
-                md_designs += _design_md(res, figs, study)
+                md_designs += _design_md(res, figs, study, files)
                 bar.update()
+            for d in study.designs:
+                if d.bound:
+                    bounds.append(d)
+                    bar.update()
         md = [f"# {study.title}", ""]
         if timestamp:
             md += [f"Generated {timestamp}.", ""]
         md += [f"{len(study.designs)} designs at {len(study.speeds)} speeds. Units: SI unless stated; "
                "mph, ft/s, inches and hp are given beside them where the thesis uses them.", ""]
         if "comparison" in study.sections:
-            md += _comparison_md(results, study)
+            md += comparison_md(results, study)
+        if bounds:
+            md += bounds_md(bounds, study)
         md += md_designs
-        md += _provenance_md(study)
+        md += provenance_md(study)
         (tmp / "report.md").write_text("\n".join(md) + "\n")
         (tmp / "numbers.json").write_text(json.dumps(results, indent=1, sort_keys=True, default=float) + "\n")
     return Path(out_dir)

@@ -6,7 +6,7 @@ import json
 
 from .. import plotting
 from .claims import compute_claims
-from .render import _provenance_md, _table
+from .markdown import provenance_md as _provenance_md, table as _table
 from .thesis_figures import FIGURES
 from .writer import staged_directory
 

@@ -1,0 +1,70 @@
+"""Controller order reduction with a closed-loop guarantee on the design model.
+
+An H2/LQG/H∞ controller has the order of its generalised plant (the rail's Padé chain and
+the W_d filters included).  Balanced truncation (SLICOT AB09MD, stable and unstable parts
+split, the unstable part kept) of the controller — in the problem's scaled units, so the
+channels weigh by noise level and effort weight, not by SI magnitude — to the smallest
+order whose closed loop on the design model is stable and whose H2 cost is within
+``tol`` of the full controller's.  The reduced controller is what is returned, saved and
+scored; both costs are recorded.
+"""
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+from slycot import ab09md
+
+from plants import ModelError
+
+from .check import achieved, balanced
+from .norms import closed_loop, h2_lyapunov
+from .result import Design
+from .scaling import scale
+
+
+def _cost(problem, Ak, Bk, Ck, Dk):
+    A, B, C, D = closed_loop(problem.blocks(), Ak, Bk, Ck, Dk)
+    if np.linalg.eigvals(A).real.max() >= 0:
+        return np.inf
+    return h2_lyapunov(*balanced(A, B, C), D)
+
+
+def reduce_order(design: Design, *, tol: float = 0.01, step: int = 2) -> Design:
+    """The lowest-order truncation of ``design.controller`` meeting the H2 tolerance (see
+    module docstring); ``design`` itself if no lower order does."""
+    if not (0 < tol < 1):
+        raise ModelError(f"tol = {tol!r}: expected a relative H2 cost increase in (0, 1)")
+    problem, K = design.problem, design.controller
+    if problem is None or K.nstates < 4:
+        return design
+    sp = scale(problem)
+    A = np.asarray(K.A, float)
+    B = np.asarray(K.B, float) * sp.y_ref[None, :]          # scaled y in
+    C = np.asarray(K.C, float) / sp.u_ref[:, None]          # scaled u out
+    D = np.asarray(K.D, float)
+    full = _cost(problem, A, np.asarray(K.B, float), np.asarray(K.C, float), D)
+    if not np.isfinite(full):
+        raise ModelError("reduce_order: the full controller does not stabilise the design model")
+    Ab, Bb, Cb = balanced(A, B, C)
+    n = A.shape[0]
+    n_unstable = int(np.sum(np.linalg.eigvals(A).real >= 0))
+    for nr in range(max(2, n_unstable + 1), n, step):
+        try:
+            nr_got, Ar, Br, Cr, _, hsv = ab09md("C", "B", "S", n, B.shape[1], C.shape[0], Ab.copy(), Bb.copy(),
+                                                 Cb.copy(), alpha=0.0, nr=nr, tol=0.0)
+        except Exception:                                 # noqa: BLE001 — SLICOT refuses this order
+            continue
+        Ar, Br, Cr = Ar[:nr_got, :nr_got], Br[:nr_got], Cr[:, :nr_got]
+        Bsi, Csi = Br / sp.y_ref[None, :], Cr * sp.u_ref[:, None]
+        cost = _cost(problem, Ar, Bsi, Csi, D)
+        if cost <= (1 + tol) * full:
+            Kr = ct.ss(Ar, Bsi, Csi, D, inputs=list(K.input_labels), outputs=list(K.output_labels),
+                       states=[f"{K.name}_r{i + 1}" for i in range(nr_got)], name=K.name)
+            info = dict(design.info)
+            info["reduction"] = {"method": "balanced truncation (SLICOT AB09MD), scaled channels",
+                                 "full_order": n, "order": nr_got, "tolerance": tol,
+                                 "h2_full": full, "h2_reduced": cost,
+                                 "hankel_singular_values": [float(x) for x in hsv[:n - n_unstable]]}
+            info.update(achieved(problem, Kr))
+            return Design(Kr, design.method, problem, info, design.implementable, design.name)
+    return design
