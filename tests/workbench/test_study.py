@@ -83,9 +83,9 @@ def test_gain_values_with_units_and_default_designs(tmp_path):
 
 
 def test_trucks_limit_where_a_controller_applies():
-    """The default study: 4 controllers on 2 RC models, only 'none' on the 2 RIW models."""
+    """The default study: 6 controllers on 2 RC models, only 'none' on the 2 RIW models."""
     names = [d.name for d in load_study(EXAMPLES / "default_study.toml").designs]
-    assert len(names) == 10 and "RIW-LMO, passive" in names
+    assert len(names) == 14 and "RIW-LMO, passive" in names
     assert not [n for n in names if n.startswith("RIW") and "passive" not in n]
 
 
