@@ -1,0 +1,162 @@
+"""The scorecard: one path for every controller.  Thesis laws scored through their gains
+and as controllers agree; a static law and the same law with an extra decoupled state
+agree (exact-delay solve with controller states eliminated vs without); saved and
+reloaded controllers give identical scorecards; the multi-loop disk margin agrees with
+python-control's (SLICOT AB13MD μ bound); the steady-curving readings of absolute
+sensors are those of a hand-built equilibrium."""
+import math
+
+import control as ct
+import numpy as np
+import pytest
+
+import controllers
+import workbench
+from controllers.io import load_controller, save_controller
+from plants.realization import system_matrix
+from plants.units import MPH
+from workbench.scoring import score
+
+SPEEDS = ["100 mph", "150 mph"]
+
+
+def _flat(d, pre=""):
+    out = {}
+    if isinstance(d, dict):
+        for k, v in d.items():
+            out.update(_flat(v, f"{pre}.{k}"))
+    elif isinstance(d, list):
+        for i, v in enumerate(d):
+            out.update(_flat(v, f"{pre}[{i}]"))
+    else:
+        out[pre] = d
+    return out
+
+
+def _agree(a, b, rtol):
+    fa, fb = _flat(a.to_dict()["rows"]), _flat(b.to_dict()["rows"])
+    assert fa.keys() == fb.keys()
+    for k in fa:
+        x, y = fa[k], fb[k]
+        if isinstance(x, float) and isinstance(y, float):
+            assert y == pytest.approx(x, rel=rtol, abs=1e-12 * max(1.0, abs(x))), k
+        else:
+            assert x == y, k
+
+
+@pytest.mark.parametrize("carbody,kind", [("lmo", "eps111"), ("rpb", "eps100"), ("lmo", "asym")])
+def test_thesis_laws_scored_two_ways_agree(baseline, example_vehicle, carbody, kind):
+    """Gains in M, C, K (the thesis's own path) and the same law as a static controller on
+    the relative sensors closed by plants.feedback: every number of the scorecard to 1e-6."""
+    if kind == "asym":
+        p, g = controllers.passive_asymmetric(example_vehicle, 0.25, 0.5)
+    else:
+        p, g = baseline, controllers.relative_steering(baseline, (1, 1, 1) if kind == "eps111" else (1, 0, 0))
+    a = score(dict(params=p, carbody=carbody, gains=g), speeds=SPEEDS, speed_range=(1, 120), margins=False)
+    b = score(dict(params=p, carbody=carbody), controllers.gains_controller(g, carbody), speeds=SPEEDS,
+              speed_range=(1, 120), margins=False)
+    _agree(a, b, 1e-6)
+    assert a.stability["crossings"] == b.stability["crossings"]
+
+
+def _with_spare_state(K):
+    """K plus one decoupled stable state (a pole at −3 1/s, input and output zero)."""
+    n, m, p = K.nstates, K.ninputs, K.noutputs
+    A = np.zeros((n + 1, n + 1))
+    A[:n, :n] = np.asarray(K.A).reshape(n, n)
+    A[n, n] = -3.0
+    B = np.vstack([np.asarray(K.B).reshape(n, m), np.zeros((1, m))])
+    B[n, 0] = 1.0
+    C = np.hstack([np.asarray(K.C).reshape(p, n), np.zeros((p, 1))])
+    return ct.ss(A, B, C, K.D, inputs=list(K.input_labels), outputs=list(K.output_labels), name="spare")
+
+
+def test_controller_states_change_nothing_they_do_not_couple(baseline):
+    """The same static law with a decoupled controller state: the frequency solve now
+    eliminates a controller state modally — every number agrees to 1e-9."""
+    K = controllers.relative_steering_controller(baseline, (1, 1, 0), carbody="rpb")
+    fam = dict(params=baseline, carbody="rpb")
+    a = score(fam, K, speeds=["150 mph"], speed_range=(1, 100))
+    b = score(fam, _with_spare_state(K), speeds=["150 mph"], speed_range=(1, 100))
+    _agree(a, b, 1e-9)
+
+
+@pytest.mark.parametrize("ext", [".mat", ".npz"])
+def test_saved_controllers_reload_to_the_same_scorecard(tmp_path, baseline, ext):
+    from controllers.design import DesignProblem, loop_shaping
+    d = loop_shaping(DesignProblem(baseline, "lmo", speed="100 mph"))
+    path = d.save(tmp_path / f"k{ext}")
+    K = load_controller(path)
+    assert K.meta["method"] == "loop_shaping" and K.meta["carbody"] == "lmo"
+    assert K.meta["speed_m_s"] == [pytest.approx(44.704)]
+    fam = dict(params=baseline, carbody="lmo")
+    _agree(score(fam, d, speeds=SPEEDS), score(fam, K, speeds=SPEEDS), 0.0)
+
+
+def test_controller_file_errors_name_the_file(tmp_path):
+    K = ct.ss([], [], [], [[1.0, 2.0]], inputs=["dy_rel", "dv_rel"], outputs=["T_bc"], name="k")
+    p = save_controller(tmp_path / "k.npz", K)
+    data = dict(np.load(p))
+    data["D"] = np.zeros((3, 3))
+    np.savez(tmp_path / "bad.npz", **data)
+    with pytest.raises(ValueError, match=r"bad.npz: D is \(3, 3\), expected 1×2"):
+        load_controller(tmp_path / "bad.npz")
+    with pytest.raises(ValueError, match=r"nope.mat: no such controller file"):
+        load_controller(tmp_path / "nope.mat")
+    K2 = ct.ss([], [], [], [[1.0]])
+    with pytest.raises(ValueError, match=r"controller signal 'u\[0\]': name the inputs after the plant's sensors"):
+        controllers.as_controller(K2)
+
+
+def test_multiloop_disk_margin_agrees_with_python_control(baseline):
+    """Balanced multi-loop disk margin: our D-scaling bound (closed form for two loops) and
+    control.disk_margins (SLICOT AB13MD) on the same L agree to 1e-3 (its grid); ours is
+    the refined peak, so it is not larger."""
+    fam = dict(params=baseline, carbody="rpb", eps=(1, 0, 0))
+    m = workbench.margins.multiloop_disk_margin(fam, 100 * MPH)
+    L = workbench.margins.broken_loops(fam, 100 * MPH)
+    dm, _, _ = ct.disk_margins(L, np.logspace(-2, 3, 3000))
+    assert m.disk_alpha <= dm * (1 + 1e-9)
+    assert m.disk_alpha == pytest.approx(dm, rel=1e-3)
+    single = [workbench.loop_margins(fam, 100 * MPH, a).disk_alpha for a in ("T_bc1", "T_bc2")]
+    assert m.disk_alpha <= min(single)                  # simultaneous changes: never more margin
+
+
+def test_gyro_feedback_in_a_curve_reads_the_turning_rate(baseline):
+    """A static truck yaw-rate gyro law T_bc = k·ω_b: in a steady curve the gyro reads V/R,
+    so the equilibrium is the passive one with an extra torque k·V/R between truck and
+    carbody.  Built by hand (K q = F + G_T·k·V/R) and through the closure: 1e-9."""
+    k = 2e5
+    K = ct.ss([], [], [], [[k]], inputs=["omega_b"], outputs=["T_bc"], name="gyro")
+    fam = dict(params=baseline, carbody="lmo")
+    V = np.array([20.0, 40.0])
+    got = workbench.steady_curving(fam | {"controller": K}, V).yR[""]
+    model = workbench.as_model(fam)
+    from workbench.curving import curving_loads
+    g = model.G[:, model.actuators.index("T_bc")]
+    want = [np.linalg.solve(model.K, curving_loads(model, v, 1.0) + g * k * v)[model.dofs.index("y_b")] for v in V]
+    assert np.allclose(got, want, rtol=1e-9)
+
+
+def test_unstable_speeds_carry_a_status_and_no_number(baseline):
+    s = score(dict(params=baseline, carbody="lmo"), speeds=["100 mph", "210 mph"], speed_range=(1, 100))
+    fast = s.row("210 mph")
+    assert not fast["stable"] and fast["status"].startswith("unstable (ζ = -")
+    assert "iso_awd_m_s2" not in fast and "rms_te_m" not in fast
+    crossing = s.stability["crossings"][0]
+    assert crossing["direction"] == "loses" and crossing["speed_ft_s"] == pytest.approx(293.7, abs=0.2)
+
+
+def test_stability_over_range_matches_a_dense_eigenvalue_grid(baseline):
+    """RPB with ε = (1,1,1): unstable between 96 and 237 ft/s (§9.4); the scorecard's
+    crossings bracket sign changes of max Re λ on an independent 4000-point grid."""
+    fam = dict(params=baseline, carbody="rpb", eps=(1, 1, 1))
+    st = score(fam, speeds=["100 mph"], speed_range=(1, 100), margins=False).stability
+    V = np.linspace(1, 100, 4000)
+    a = np.linalg.eigvals(system_matrix(workbench.as_model(fam), V)).real.max(axis=-1)
+    flips = V[np.flatnonzero(np.sign(a[1:]) != np.sign(a[:-1]))]
+    assert len(flips) == len(st["crossings"]) == 2
+    for f, c in zip(flips, st["crossings"]):
+        assert abs(c["speed_m_s"] - f) < 0.05
+    assert [c["direction"] for c in st["crossings"]] == ["loses", "regains"]
+    assert math.isclose(st["crossings"][0]["speed_ft_s"], 96.0, abs_tol=0.5)
