@@ -1,6 +1,6 @@
 """``railwb``: the workbench's command line.
 
-Subcommands: report, stability, asd, sweep, margins, presets (``railwb SUB --help``).
+Subcommands: report, stability, asd, sweep, margins, presets, design, compare (``railwb SUB --help``).
 Bad input exits with status 2 and one line on stderr; ``--debug`` (anywhere on the line)
 shows the traceback.  Ctrl-C and SIGTERM end with one line and status 130 / 143.
 """
@@ -277,6 +277,8 @@ def build_parser():
     p = sub.add_parser("presets", help="list built-in vehicles and studies")
     common(p, study=False, design=False)
     p.set_defaults(func=cmd_presets)
+    from .cli_designs import register
+    register(sub, common)
     return ap
 
 
