@@ -246,8 +246,9 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
 def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labels):
     """Each Lyapunov form in turn until one passes every re-check; the last attempt otherwise."""
     attempts = []
+    bound = lmi.P_BOUND
     for form in forms:
-        sol = lmi.solve(Ah_v, alpha_hat, zeta, form, solver)
+        sol = lmi.solve(Ah_v, alpha_hat, zeta, form, solver, p_bound=bound)
         reasons, margins = [], {}
         if sol["P"] is None:
             reasons.append(f"{form} P: solver status {sol['status']!r}")
@@ -255,12 +256,12 @@ def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labe
             margins = _margins(Ah_v, sol["P"], Ah_g, U, alpha_hat, zeta, form, corner_labels)
             if not sol["t"] < 0:
                 reasons.append(f"{form} P: LMI optimum t = {sol['t']:.3g} ≥ 0 (no such P with I ⪯ P ⪯ "
-                               f"{lmi.P_BOUND:.0e}·I in scaled coordinates)")
+                               f"{bound:.0e}·I in scaled coordinates)")
             for key, m in margins.items():
                 if _required(key) and not m >= threshold:
                     reasons.append(f"{form} P: margin {key} = {m:.3g} below {threshold:.0e}")
-        attempts.append({"lyapunov": form, "status": sol["status"], "solve_time_s": sol["solve_time_s"],
-                         "objective_t": sol["t"],
+        attempts.append({"lyapunov": form, "status": sol["status"],
+                         "solve_time_s": sol["solve_time_s"], "objective_t": sol["t"],
                          "min_margin": min((m for k, m in margins.items() if _required(k)), default=math.nan)})
         if not reasons:
             break

@@ -65,8 +65,8 @@ def cmd_design(args):
             out.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise OSError(f"-o/--output {out}: cannot create it ({exc.strerror})") from None
-        sub = type(study)(study.name, study.title, study.speeds, study.speed_range, study.sections, chosen,
-                          study.ride_goals, study.source, study.origin)
+        import dataclasses
+        sub = dataclasses.replace(study, designs=chosen)
         files = controller_files(sub, out)
         lines.append(f"wrote {len(files)} controller file(s) under {out / 'controllers'}")
         for rec in data:

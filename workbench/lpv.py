@@ -67,11 +67,16 @@ def with_controller(family, controller):
     it is scheduled on the speed (a :class:`controllers.design.ScheduledController`)."""
     fam = frozen_family(family)
     if controller is None:
+        inner = getattr(fam.get("controller"), "controller", fam.get("controller"))
+        if getattr(inner, "scheduled", False):            # a scheduled design held by the family
+            fam.pop("controller")
+            return fam, inner
         return fam, None
     if fam.get("controller") is not None:
         raise ModelError("controller: the family already has a 'controller'; give one or the other")
-    if getattr(controller, "scheduled", False):
-        return fam, controller
+    inner = getattr(controller, "controller", controller)
+    if getattr(inner, "scheduled", False):
+        return fam, inner
     from controllers import as_controller
     fam["controller"] = as_controller(controller)
     return fam, None

@@ -89,12 +89,13 @@ def _np_blocks(A, P, alpha_hat, zeta):
     return blocks(A, P, alpha_hat, zeta, np.block, T=lambda X: np.swapaxes(X, -1, -2))
 
 
-def solve(A_vertices, alpha_hat, zeta, form: str, solver: str, *, multiconvexity: bool = True) -> dict:
+def solve(A_vertices, alpha_hat, zeta, form: str, solver: str, *, multiconvexity: bool = True,
+          p_bound: float = P_BOUND) -> dict:
     """Solve the vertex LMIs in scaled coordinates.
 
     ``A_vertices``: shape (2, n_corners, n, n) — θ end × parameter corner (module
     docstring).  Variables: P_0, P_1 (one common P for ``form='common'``) and a scalar t;
-    minimise t subject to I ⪯ P_v ⪯ κI (κ = :data:`P_BOUND`), L(A_vc, P_v) ⪯ tI at every
+    minimise t subject to I ⪯ P_v ⪯ κI (κ = ``p_bound``), L(A_vc, P_v) ⪯ tI at every
     vertex and, for the affine form, L₂(ΔA_c, ΔP) ⪰ 0 at every corner c for each region.
     t < 0 is strict feasibility; maximising the margin keeps P off the boundary where the
     solver's tolerances (≈1e-8) live.
@@ -119,7 +120,7 @@ def solve(A_vertices, alpha_hat, zeta, form: str, solver: str, *, multiconvexity
     t = cp.Variable()
     cons = []
     for P in distinct:
-        cons += [P >> I, P << P_BOUND * I]
+        cons += [P >> I, P << p_bound * I]
     for v in range(2):
         for A in A_vertices[v]:
             for L in blocks(A, Ps[v], alpha_hat, zeta, cp.bmat).values():

@@ -222,10 +222,10 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
         raise ModelError(f"family: expected a mapping of plants.build arguments, got {type(family).__name__}")
     V = speeds_to_si(speeds, "speeds")
     rng = (1.0, 1.5 * float(V.max())) if speed_range is None else tuple(speeds_to_si(speed_range, "speed_range"))
-    scheduled = getattr(controller, "scheduled", False)
-    if scheduled:
+    held = controller if controller is not None else family.get("controller")
+    if getattr(getattr(held, "controller", held), "scheduled", False):
         from .scheduling import score_scheduled
-        return score_scheduled(family, controller, V, rng, name=name, n_grid=n_grid, margins=margins)
+        return score_scheduled(family, held, V, rng, name=name, n_grid=n_grid, margins=margins)
     fam = dict(family)
     if controller is not None:
         if fam.get("controller") is not None:

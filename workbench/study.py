@@ -19,7 +19,7 @@ from plants.units import speed_to_si
 from . import guards
 
 SECTIONS = ("stability", "root_locus", "map", "asd", "ride", "tracking", "curving", "power",
-            "margins", "comparison", "designs", "replication")
+            "margins", "comparison", "designs", "certificates", "replication")
 
 
 class StudyError(ValueError):
@@ -33,7 +33,7 @@ DEFAULT_STUDY = {
         "title": "Thesis baseline vehicle: passive, relative steering, passive asymmetric, LQG and H2",
         "speeds": ["100 mph", "150 mph", "200 mph"],
         "speed_range": ["1 m/s", "150 m/s"],
-        "sections": [s for s in SECTIONS if s != "replication"],
+        "sections": [s for s in SECTIONS if s not in ("replication", "certificates")],
     },
     "vehicle": {"preset": "thesis_baseline"},
     "models": [
@@ -78,6 +78,12 @@ class Study:
     ride_goals: list
     source: dict = field(repr=False)
     origin: str = "<embedded default>"
+    certify_range: tuple = None           # speeds of the certificates (default: speed_range)
+    robustness_samples: int = 100_000     # Monte-Carlo samples per speed (certificates section)
+
+    def __post_init__(self):
+        if self.certify_range is None:
+            object.__setattr__(self, "certify_range", tuple(self.speed_range))
 
     @property
     def digest(self) -> str:
@@ -162,7 +168,8 @@ def _speeds(values, where, path):
 
 def _study_table(doc, where):
     st = doc.get("study", {})
-    _check_keys(st, {"name", "title", "speeds", "speed_range", "sections"}, where, "study")
+    _check_keys(st, {"name", "title", "speeds", "speed_range", "sections", "certify_range",
+                     "robustness_samples"}, where, "study")
     name = _string(st, "name", where, "study", "study")
     title = _string(st, "title", where, "study", name)
     speeds = _speeds(st.get("speeds", ["100 mph"]), where, "study.speeds")
@@ -174,13 +181,19 @@ def _study_table(doc, where):
                           int((rng[1] - rng[0]) / 0.25) + 1, "speed_grid")
     except ValueError as exc:
         raise _err(where, "study.speed_range", str(exc)) from None
-    sections = st.get("sections", [s for s in SECTIONS if s != "replication"])
+    sections = st.get("sections", [s for s in SECTIONS if s not in ("replication", "certificates")])
     if not isinstance(sections, list):
         raise _err(where, "study.sections", f"expected a list of section names from {list(SECTIONS)}")
     for i, s in enumerate(sections):
         if s not in SECTIONS:
             raise _err(where, f"study.sections[{i}]", f"unknown section {s!r}; expected {list(SECTIONS)}")
-    return name, title, speeds, rng, tuple(sections)
+    cert = _speeds(st["certify_range"], where, "study.certify_range") if "certify_range" in st else rng
+    if len(cert) != 2 or not cert[0] < cert[1]:
+        raise _err(where, "study.certify_range", "expected [low, high] with low < high")
+    n = st.get("robustness_samples", 100_000)
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 10_000_000:
+        raise _err(where, "study.robustness_samples", f"expected a whole number 1…10,000,000, got {n!r}")
+    return name, title, speeds, rng, tuple(sections), cert, n
 
 
 def _tables(doc, key, default, where):
@@ -203,13 +216,13 @@ def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | N
         raise StudyError(f"{where}: the study file is empty (no [study], [vehicle], [[models]] or "
                          "[[controllers]]); run without a study file for the embedded default study, "
                          "or start from examples/default_study.toml")
-    name, title, speeds, rng, sections = _study_table(doc, where)
+    name, title, speeds, rng, sections, cert, n_mc = _study_table(doc, where)
     base = _vehicle(doc.get("vehicle", {"preset": "thesis_baseline"}), where, "vehicle")
     models = _tables(doc, "models", [{"carbody": "lmo", "truck": "rc"}], where)
     ctrls = _tables(doc, "controllers", [{"type": "none"}], where)
     designs = model_designs(models, ctrls, base, where, base_dir=base_dir, default_speed=speeds[0])
     goals = _ride_goals(doc.get("ride_goals", []), where, base_dir)
-    return Study(name, title, speeds, rng, sections, designs, goals, doc, where)
+    return Study(name, title, speeds, rng, sections, designs, goals, doc, where, tuple(cert), n_mc)
 
 
 def _ride_goals(tables, where, base_dir):

@@ -146,7 +146,11 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
                            yaw_secondary=m.get("yaw_secondary", "parallel"), gains=gains)
             with _at(where, path):
                 from .family import as_model
-                as_model(fam)
+                held = fam.get("controller")
+                if getattr(getattr(held, "controller", None), "scheduled", False):
+                    as_model(fam | {"controller": held.controller(default_speed)})
+                else:
+                    as_model(fam)
             mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
                                       + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
             designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,

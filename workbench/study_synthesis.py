@@ -24,11 +24,15 @@ METHOD_KEYS = {
     "h2": ("reduce",),
     "hinf": ("method", "gamma_tol", "time_limit_s", "reduce"),
     "file": ("file",),
+    "fixed": ("sensors", "washout_hz", "rolloff_hz", "lead", "tune_range", "design_speeds", "zeta_min"),
+    "scheduled": ("sensors", "schedule_range"),
 }
 
 
 def own_keys(kind):
     """All keys a design controller table of ``kind`` may carry (besides the common ones)."""
+    if kind in ("fixed", "scheduled"):
+        return METHOD_KEYS[kind] + ("noise", "weights")
     return METHOD_KEYS[kind] + (() if kind == "file" else PROBLEM_KEYS)
 
 
@@ -51,6 +55,8 @@ def parse(kind, c, where, path, base_dir):
         p = Path(f)
         values["file"] = p if (p.is_absolute() or base_dir is None) else base_dir / p
         return values
+    if kind in ("fixed", "scheduled"):
+        return _parse_fixed(c, where, path, base_dir)
     if "design_speed" in c:
         try:
             values["speed"] = speed_to_si(c["design_speed"], f"{path}.design_speed")
@@ -79,6 +85,38 @@ def parse(kind, c, where, path, base_dir):
     return values
 
 
+def _parse_fixed(c, where, path, base_dir):
+    values = {}
+    if "sensors" in c:
+        values["sensors"] = _names(c, "sensors", where, path)
+    for key in ("washout_hz", "rolloff_hz", "zeta_min"):
+        if key in c:
+            v = c[key]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+                raise _err(where, f"{path}.{key}", f"expected a number > 0, got {v!r}")
+            values[key] = float(v)
+    if "lead" in c:
+        if not isinstance(c["lead"], bool):
+            raise _err(where, f"{path}.lead", f"expected true or false, got {c['lead']!r}")
+        values["lead"] = c["lead"]
+    for key in ("tune_range", "design_speeds", "schedule_range"):
+        if key in c:
+            v = c[key]
+            if not (isinstance(v, list) and v):
+                raise _err(where, f"{path}.{key}", f"expected a list of speeds, got {v!r}")
+            try:
+                values[key] = tuple(speed_to_si(x, f"{path}.{key}[{i}]") for i, x in enumerate(v))
+            except ParameterError as exc:
+                raise StudyError(f"{where}: {exc}") from None
+    for key in ("tune_range", "schedule_range"):
+        if key in values and len(values[key]) != 2:
+            raise _err(where, f"{path}.{key}", "expected [low, high]")
+    for key in ("noise", "weights"):
+        if key in c:
+            values[key] = c[key]
+    return values
+
+
 def synthesise(kind, values, family, default_speed):
     """(controller Design, label) for one model; errors are ValueErrors naming the cause."""
     from controllers import design as dz
@@ -95,6 +133,21 @@ def synthesise(kind, values, family, default_speed):
                       name=f"from {Path(values['file']).name}")
         return d, f"{d.method} from {Path(values['file']).name}" + (
             f" ({speed[0] / 0.44704:.0f} mph)" if speed and speed[0] else "")
+    if kind == "fixed":
+        opts = {k: values[k] for k in ("sensors", "washout_hz", "rolloff_hz", "lead", "zeta_min", "noise",
+                                        "weights") if k in values}
+        if "tune_range" in values:
+            opts["speed_range"] = values["tune_range"]
+        if "design_speeds" in values:
+            opts["design_speeds"] = values["design_speeds"]
+        d = dz.fixed_structured(family["params"], family["carbody"], family["truck"], family["yaw_secondary"], **opts)
+        return d, d.name
+    if kind == "scheduled":
+        opts = {k: values[k] for k in ("sensors", "noise", "weights") if k in values}
+        if "schedule_range" in values:
+            opts["speed_range"] = values["schedule_range"]
+        d = dz.scheduled(family["params"], family["carbody"], family["truck"], family["yaw_secondary"], **opts)
+        return d, d.name
     V = values.get("speed", default_speed)
     problem = dz.DesignProblem(family["params"], family["carbody"], family["truck"], family["yaw_secondary"],
                                speed=V, actuators=values.get("actuators"), sensors=values.get("sensors"),

@@ -1,13 +1,15 @@
 """Controller design on the generalised plant of a :class:`DesignProblem`: classical loop
 shaping, LQR (a bound), Kalman/LQG, H2 and H∞; every design returns a :class:`Design`."""
 from .classical import loop_shaping
+from .fixed import fixed_structured, structured_law
 from .hinf import SynthesisError, h2, hinf
 from .lqg import kalman, lqg, lqr
 from .problem import DesignProblem
 from .reduce import reduce_order
 from .result import Design
 from .schedule import SCHEDULE_RULE, ScheduledController
+from .scheduled import scheduled
 from .weights import DesignWeights, weights_from
 
 __all__ = ["SCHEDULE_RULE", "Design", "DesignProblem", "DesignWeights", "ScheduledController",
-           "SynthesisError", "h2", "hinf", "kalman", "loop_shaping", "lqg", "lqr", "reduce_order", "weights_from"]
+           "SynthesisError", "fixed_structured", "h2", "hinf", "kalman", "loop_shaping", "lqg", "lqr", "reduce_order", "scheduled", "structured_law", "weights_from"]

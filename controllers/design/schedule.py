@@ -21,12 +21,14 @@ class ScheduledController:
     Parameters
     ----------
     vertices : two (theta, StateSpace) pairs, θ in s/m; the same signal names and order.
-    extrapolate : allow speeds outside [1/θ₂, 1/θ₁] (default False: an error).
+    outside : what a speed outside [1/θ₂, 1/θ₁] gets — ``'clamp'`` (default: the nearest
+        vertex's controller, the scheduling variable saturates, as an implementation
+        would), ``'extrapolate'`` (the affine rule continued) or ``'error'``.
     """
 
     scheduled = True
 
-    def __init__(self, vertices, *, name: str = "scheduled", extrapolate: bool = False):
+    def __init__(self, vertices, *, name: str = "scheduled", outside: str = "clamp"):
         vs = sorted(((float(t), K) for t, K in vertices), key=lambda v: v[0])
         if len(vs) != 2 or not (0 < vs[0][0] < vs[1][0]):
             raise ModelError("a scheduled controller needs two vertices with 0 < θ₁ < θ₂ (θ = 1/V, s/m)")
@@ -38,7 +40,9 @@ class ScheduledController:
         self.vertices = (K1, K2)
         self.mats = [tuple(np.asarray(getattr(K, m), float) for m in "ABCD") for K in (K1, K2)]
         self.name = name
-        self.extrapolate = extrapolate
+        if outside not in ("clamp", "extrapolate", "error"):
+            raise ModelError(f"outside = {outside!r}: expected 'clamp', 'extrapolate' or 'error'")
+        self.outside = outside
 
     @property
     def speed_range_m_s(self):
@@ -63,9 +67,12 @@ class ScheduledController:
             raise ModelError(f"speed = {speed!r}: must be > 0 (m/s)")
         th = 1.0 / V
         t1, t2 = self.theta
-        if not self.extrapolate and not (t1 * (1 - 1e-12) <= th <= t2 * (1 + 1e-12)):
-            lo, hi = self.speed_range_m_s
-            raise ModelError(f"speed {V:.6g} m/s is outside the schedule's {lo:.6g}–{hi:.6g} m/s")
+        if not (t1 * (1 - 1e-12) <= th <= t2 * (1 + 1e-12)):
+            if self.outside == "error":
+                lo, hi = self.speed_range_m_s
+                raise ModelError(f"speed {V:.6g} m/s is outside the schedule's {lo:.6g}–{hi:.6g} m/s")
+            if self.outside == "clamp":
+                th = min(max(th, t1), t2)
         x = (th - t1) / (t2 - t1)
         return tuple(a + x * (b - a) for a, b in zip(*self.mats))
 

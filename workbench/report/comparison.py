@@ -19,8 +19,6 @@ HIGHER = [("min GM upper [dB]", lambda r: _min_over(r, lambda m: _db(m["gain_mar
                                                   else abs(m["phase_margin_deg"])), "deg"),
           ("min loop disk α", lambda r: _min_over(r, lambda m: m["disk_alpha"]), ""),
           ("multi-loop disk α", lambda r: (r.get("multiloop") or {}).get("disk_alpha"), "")]
-NAMES = {"asd_peak_g2_per_hz": "ASD hunting peak", "rms_g": "RMS acceleration", "iso_awd_m_s2": "ISO a_w",
-         "sperling_wz": "Sperling W_z", "rms_te_in": "RMS tracking error", "control_power_hp": "control power"}
 
 
 def _txt(v):
@@ -56,82 +54,78 @@ def _bold(values, pick):
     return pick(ok) if ok else None
 
 
+def _vehicle(r):
+    c = r["config"]
+    return f"{c['truck'].upper()}-{c['carbody'].upper()}" + (" series yaw" if c["yaw_secondary"] == "series" else "")
+
+
 def comparison_md(results, study) -> list:
     md = ["## Comparison of designs", "",
-          "Per speed, every design scored the same way (closed loop with exact delays). Best value per "
-          "column in **bold** (lowest, or highest for margins; unstable designs excluded). V_c: the first "
-          "loss of stability in the study's speed range. Curving: the larger steady-curving error |y_b·R| of the "
-          "trucks. Margins: the worst loop over the actuators ('inf': no crossing on that side).", ""]
+          "Per speed and per vehicle, every design scored the same way (closed loop with exact delays). Best "
+          "value per column in **bold** (lowest, or highest for margins; unstable designs excluded). V_c: the "
+          "first loss of stability in the study's speed range. Ride columns: the worst carbody location (RPB: "
+          "front, centre or rear). RMS TE and curving: the worst truck (curving: |y_b·R|). Margins: the "
+          "worst loop over the actuators ('inf': no crossing on that side).", ""]
+    groups = {}
+    for r in results:
+        groups.setdefault(_vehicle(r), []).append(r)
     for i, v in enumerate(study.speeds):
         md.append(f"### {fmt(v / MPH, 3)} mph ({fmt(v)} m/s)")
         md.append("")
-        rows_i = [r["speeds"][i] for r in results]
-        best = {key: _bold([s.get(key) if s["stable"] else None for s in rows_i], min) for _, key, _ in LOWER}
-        # power: the least work either way (a design that absorbs power is not free)
-        best["control_power_hp"] = _bold([abs(s["control_power_hp"]) if s["stable"] else None for s in rows_i], min)
-        best_curv = _bold([_curving(s) if s["stable"] else None for s in rows_i], min)
-        rows = []
-        for r, s in zip(results, rows_i):
-            first = _first_loss(r)
-            row = [r["name"], "yes" if s["stable"] else "**no**", fmt(first) if first else "none"]
-            for _, key, _ in LOWER:
-                if not s["stable"]:
-                    row.append("—")
-                    continue
-                txt = fmt(s[key])
-                val = abs(s[key]) if key == "control_power_hp" else s[key]
-                row.append(f"**{txt}**" if best[key] is not None and fmt(val) == fmt(best[key]) else txt)
-            c = _curving(s) if s["stable"] else None
-            row.append("—" if c is None else (f"**{fmt(c)}**" if fmt(c) == fmt(best_curv) else fmt(c)))
-            rows.append(row)
-        md.append(table(["design", "stable", "V_c [m/s]"] + [h for h, _, _ in LOWER] + ["curving y_b·R, worst truck [in·ft]"], rows))
-        md.append("")
-        fed = [(r, s) for r, s in zip(results, rows_i) if s["stable"] and s["margins"]]
-        if fed:
-            best_h = {h: _bold([f(s) for _, s in fed], max) for h, f, _ in HIGHER}
-            mrows = []
-            for r, s in fed:
-                row = [r["name"]]
-                for h, f, _ in HIGHER:
-                    val = f(s)
-                    txt = "inf" if val is not None and math.isinf(val) else fmt(val, 3)
-                    row.append(f"**{txt}**" if val is not None and txt == _txt(best_h[h]) else txt)
-                mrows.append(row)
-            md.append(table(["design (feedback)"] + [h for h, _, _ in HIGHER], mrows))
+        for label, members in groups.items():
+            if len(groups) > 1:
+                md += [f"**{label}**", ""]
+            md += _speed_tables(members, i)
+            md.append(_comparison(members, study).sentence(i))
             md.append("")
-        md.append(_sentence(v, results, rows_i, best, best_curv, fed))
+    return md
+
+
+def _speed_tables(results, i) -> list:
+    md = []
+    rows_i = [r["speeds"][i] for r in results]
+    best = {key: _bold([s.get(key) if s["stable"] else None for s in rows_i], min) for _, key, _ in LOWER}
+    # power: the least work either way (a design that absorbs power is not free)
+    best["control_power_hp"] = _bold([abs(s["control_power_hp"]) if s["stable"] else None for s in rows_i], min)
+    best_curv = _bold([_curving(s) if s["stable"] else None for s in rows_i], min)
+    rows = []
+    for r, s in zip(results, rows_i):
+        first = _first_loss(r)
+        row = [r["name"], "yes" if s["stable"] else "**no**", fmt(first) if first else "none"]
+        for _, key, _ in LOWER:
+            if not s["stable"]:
+                row.append("—")
+                continue
+            txt = fmt(s[key])
+            val = abs(s[key]) if key == "control_power_hp" else s[key]
+            row.append(f"**{txt}**" if best[key] is not None and fmt(val) == fmt(best[key]) else txt)
+        c = _curving(s) if s["stable"] else None
+        row.append("—" if c is None else (f"**{fmt(c)}**" if fmt(c) == fmt(best_curv) else fmt(c)))
+        rows.append(row)
+    md.append(table(["design", "stable", "V_c [m/s]"] + [h for h, _, _ in LOWER] + ["curving y_b·R, worst truck [in·ft]"], rows))
+    md.append("")
+    fed = [(r, s) for r, s in zip(results, rows_i) if s["stable"] and s["margins"]]
+    if fed:
+        best_h = {h: _bold([f(s) for _, s in fed], max) for h, f, _ in HIGHER}
+        mrows = []
+        for r, s in fed:
+            row = [r["name"]]
+            for h, f, _ in HIGHER:
+                val = f(s)
+                txt = "inf" if val is not None and math.isinf(val) else fmt(val, 3)
+                row.append(f"**{txt}**" if val is not None and txt == _txt(best_h[h]) else txt)
+            mrows.append(row)
+        md.append(table(["design (feedback)"] + [h for h, _, _ in HIGHER], mrows))
         md.append("")
     return md
 
 
-def _who(results, rows_i, f, value):
-    """Designs whose value prints as the best one (ties included)."""
-    return [r["name"] for r, s in zip(results, rows_i) if s["stable"] and f(s) is not None
-            and fmt(f(s)) == fmt(value)]
-
-
-def _sentence(v, results, rows_i, best, best_curv, fed):
-    parts = []
-    for key in ("iso_awd_m_s2", "asd_peak_g2_per_hz", "rms_te_in", "control_power_hp"):
-        if best[key] is None:
-            continue
-        unit = next(u for _, k, u in LOWER if k == key)
-        f = (lambda s: abs(s["control_power_hp"])) if key == "control_power_hp" else (lambda s, k=key: s.get(k))
-        who = _who(results, rows_i, f, best[key])
-        word = "least |control power|" if key == "control_power_hp" else f"lowest {NAMES[key]}"
-        parts.append(f"{word}: {', '.join(who)} ({fmt(best[key])} {unit})".rstrip())
-    if best_curv is not None:
-        parts.append(f"smallest curving error: {', '.join(_who(results, rows_i, _curving, best_curv))} "
-                     f"({fmt(best_curv)} in·ft)")
-    if fed:
-        f = HIGHER[-1][1]
-        b = _bold([f(s) for _, s in fed], max)
-        if b is not None:
-            parts.append(f"largest multi-loop disk margin: {', '.join(r['name'] for r, s in fed if _txt(f(s)) == _txt(b))} "
-                         f"(α = {fmt(b, 3)})")
-    unstable = [r["name"] for r, s in zip(results, rows_i) if not s["stable"]]
-    tail = f" Unstable here: {', '.join(unstable)}." if unstable else ""
-    return f"At {fmt(v / MPH, 3)} mph, " + "; ".join(parts) + "." + tail
+def _comparison(results, study):
+    from ..compare import compare
+    from ..scoring import Scorecard
+    cards = [Scorecard(r["name"], r["description"], tuple(study.speed_range), r["stability"], r["speeds"])
+             for r in results]
+    return compare(cards)
 
 
 def bounds_md(designs, study) -> list:

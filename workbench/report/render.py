@@ -24,9 +24,11 @@ from ..modes import modes
 from ..progress import Progress
 from ..ride import acceleration_psd
 from ..rootlocus import root_locus
+from ..scheduling import closed_model
 from ..scoring import damping_ratios, score
 from ..stability import spectral_abscissa
 from ..tracking import rms_tracking_error
+from .certificates import certificates, certificates_md
 from .comparison import bounds_md, comparison_md
 from .markdown import fmt, provenance_md, slug, table
 from .saved import controller_files
@@ -42,7 +44,8 @@ TABLE_KEYS = ("asd_peak_hz", "asd_peak_g2_per_hz", "rms_g", "iso_awd_m_s2", "iso
 def analyze(design, study):
     """All numbers of one design (plain dict, JSON-able: its scorecard plus the report's
     table columns) and the objects its figures are drawn from."""
-    model = as_model(design.family)
+    sched = scheduled_of(design)
+    model = as_model(design.family) if sched is None else closed_model(design.family, sched, study.speeds[0])
     loc = "a_c" if model.config["carbody"] == "lmo" else "a_c2"
     sc = score(design.family, speeds=list(study.speeds), speed_range=study.speed_range, name=design.name)
     st = sc.stability
@@ -55,7 +58,7 @@ def analyze(design, study):
     for r in sc.rows:
         row = dict(r)
         if r["stable"]:
-            row.update({k: r["ride"][loc][k] for k in TABLE_KEYS})
+            row["table"] = {k: r["ride"][loc][k] for k in TABLE_KEYS}     # the per-design ride table
             row["rms_te_in"] = max(r["rms_te_m"].values()) / INCH
         rows.append(row)
     res["speeds"] = rows
@@ -64,17 +67,29 @@ def analyze(design, study):
         res["design"] = {"method": design.synthesis.method, "info": design.synthesis.info,
                          "speed_m_s": design.synthesis.speed_m_s}
     V = np.array(study.speeds)
+    fed = sc.description["fed_actuators"]
+    if sched is not None:            # one closed loop per speed: tables and loops, no single-model figures
+        objs = {"model": model, "asd": None, "curving": None, "tracking": None, "scheduled": sched}
+        objs["loops"] = {(a, v): broken_loop(closed_model(design.family, sched, v), v, a)[0] for a in fed
+                         for v in V if sc.row(v)["stable"]}
+        return res, objs
     asd = acceleration_psd(model, F_HZ, V, location=loc)
-    objs = {"model": model, "asd": asd}
+    objs = {"model": model, "asd": asd, "scheduled": None}
     objs["curving"] = None if model.config["yaw_secondary"] == "series" else True
     Vt = np.linspace(max(study.speed_range[0], 5.0), study.speed_range[1], 8)
     Vt = Vt[spectral_abscissa(model, Vt) < -1e-3]
     te_out = "te" if "te" in model.outputs else "te2"
     objs["tracking"] = rms_tracking_error(model, Vt, output=te_out) if len(Vt) else None
-    fed = sc.description["fed_actuators"]
     objs["loops"] = {(a, v): broken_loop(model, v, a)[0] for a in fed for v in V
                      if sc.row(v)["stable"]}
     return res, objs
+
+
+def scheduled_of(design):
+    """The ScheduledController a study design holds, or None."""
+    held = design.family.get("controller")
+    inner = getattr(held, "controller", held)
+    return inner if getattr(inner, "scheduled", False) else None
 
 
 def _figures(design, res, objs, study, figdir, name):
@@ -88,11 +103,11 @@ def _figures(design, res, objs, study, figdir, name):
         out[key] = f"figures/{fname}"
 
     sec = set(study.sections)
-    if "root_locus" in sec:
+    if "root_locus" in sec and objs["scheduled"] is None:
         _root_loci(design, study, V, put)
     if "map" in sec and design.synthesis is None:
         _map(design, put)
-    if "asd" in sec:
+    if "asd" in sec and objs["asd"] is not None:
         put("asd", plotting.plot_asd(objs["asd"], goals=study.ride_goals,
                                      title=f"{design.name}: ASD at {res['location']}"))
     if "tracking" in sec and objs["tracking"] is not None:
@@ -199,7 +214,10 @@ def _controller_md(res, files):
             bits.append(info["note"])
         md.append("Design: " + "; ".join(bits) + ".")
     if res["name"] in files:
-        md.append(f"Saved: [`{files[res['name']]}`]({files[res['name']]}) (u = K y, plant signal names).")
+        paths = files[res["name"]] if isinstance(files[res["name"]], list) else [files[res["name"]]]
+        md.append("Saved: " + ", ".join(f"[`{f}`]({f})" for f in paths) + " (u = K y, plant signal names"
+                  + ("; the controller at speed V is the vertex matrices interpolated affinely in θ = 1/V)"
+                     if len(paths) > 1 else ")") + ".")
     return [" ".join(md)]
 
 
@@ -248,8 +266,9 @@ def _ride_md(res, figs):
     rows = []
     for r in res["speeds"]:
         if r["stable"]:
-            rows.append([fmt(r["speed_m_s"] / MPH, 3), fmt(r["asd_peak_hz"]), fmt(r["asd_peak_g2_per_hz"]),
-                         fmt(r["rms_g"]), fmt(r["iso_awd_m_s2"]), r["iso_comfort"], fmt(r["sperling_wz"], 3)])
+            t = r["table"]
+            rows.append([fmt(r["speed_m_s"] / MPH, 3), fmt(t["asd_peak_hz"]), fmt(t["asd_peak_g2_per_hz"]),
+                         fmt(t["rms_g"]), fmt(t["iso_awd_m_s2"]), t["iso_comfort"], fmt(t["sperling_wz"], 3)])
         else:
             rows.append([fmt(r["speed_m_s"] / MPH, 3), r["status"], "", "", "", "", ""])
     md.append(f"At {res['location']}.")
@@ -352,6 +371,12 @@ def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) 
             md += comparison_md(results, study)
         if bounds:
             md += bounds_md(bounds, study)
+        if "certificates" in study.sections:
+            items = certificates(study)
+            md += certificates_md(items, study)
+            cert_json = {n: {"certificate": c.to_dict(), "largest_certified": None if b is None else b.to_dict(),
+                             "robustness": None if r is None else r.to_dict()} for n, c, b, r in items}
+            (tmp / "certificates.json").write_text(json.dumps(cert_json, indent=1, sort_keys=True, default=float) + "\n")
         md += md_designs
         md += provenance_md(study)
         (tmp / "report.md").write_text("\n".join(md) + "\n")
