@@ -99,7 +99,7 @@ def lpv_plant(params, carbody, truck, yaw, speed, sensors, noise_asd, weights, r
     return A, B1, B2, C1, C2, D11, D12, D21, acts, z_names
 
 
-def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", coupling=1e-6):
+def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", coupling=1e-6, size=None):
     """The vertex bounded-real LMIs; returns (γ, X, Y, [(Â, B̂, Ĉ)], status)."""
     import cvxpy as cp
     n, nu, ny = Av[0].shape[0], B2.shape[1], C2.shape[0]
@@ -108,6 +108,7 @@ def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", co
     g = cp.Variable() if gamma is None else gamma
     cons, verts = [], []
     I_n = np.eye(n)
+    eps = cp.Variable() if size is not None else 1e-3
     cons.append(cp.bmat([[X, I_n], [I_n, Y]]) >> coupling * np.eye(2 * n))
     for A, B1 in zip(Av, B1v):
         Ah, Bh, Ch = cp.Variable((n, n)), cp.Variable((n, ny)), cp.Variable((nu, n))
@@ -121,12 +122,17 @@ def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", co
                       [M21, M22, M32.T, M42.T],
                       [M31, M32, -g * np.eye(nw), M43.T],
                       [M41, M42, M43, -g * np.eye(nz)]])
-        cons.append(0.5 * (Mi + Mi.T) << -1e-5 * np.eye(Mi.shape[0]))   # strict, well above round-off
+        cons.append(0.5 * (Mi + Mi.T) << -eps * np.eye(Mi.shape[0]))   # strict, well above round-off
     if gamma is None:
         obj = cp.Minimize(g)
-    else:   # bounded X, Y and the smallest controller variables: no needlessly fast controller modes
+    else:   # bounded X, Y and small controller variables: no needlessly fast controller modes
         cons += [X << 1e3 * I_n, Y << 1e3 * I_n]
-        obj = cp.Minimize(sum(cp.norm(a, "fro") + cp.norm(b, "fro") + cp.norm(c, "fro") for a, b, c in verts))
+        norms = sum(cp.norm(a, "fro") + cp.norm(b, "fro") + cp.norm(c, "fro") for a, b, c in verts)
+        if size is None:
+            obj = cp.Minimize(norms)
+        else:                               # then the widest strict margin within that size
+            cons += [norms <= size, eps >= 1e-3]
+            obj = cp.Maximize(eps)
     prob = cp.Problem(obj, cons)
     try:
         prob.solve(solver=solver)
@@ -135,7 +141,8 @@ def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", co
     if prob.status not in ("optimal", "optimal_inaccurate"):
         raise ModelError(f"scheduled synthesis: the LMIs are {prob.status} ({solver})")
     gval = float(g.value if gamma is None else gamma)
-    return gval, X.value, Y.value, [(a.value, b.value, c.value) for a, b, c in verts], prob.status
+    sizes = float(sum(np.linalg.norm(a.value) + np.linalg.norm(b.value) + np.linalg.norm(c.value) for a, b, c in verts))
+    return gval, X.value, Y.value, [(a.value, b.value, c.value) for a, b, c in verts], prob.status, sizes
 
 
 def _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma, X, Y, verts):
@@ -157,9 +164,41 @@ def _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma, X, Y, verts):
     return out, float(np.linalg.eigvalsh(0.5 * (XY + XY.T)).min() / np.abs(XY).max())
 
 
+def _closed_loop_lyapunov(vertices, X, Y, M, N, B2s, C2s, sc, n_plant, n_wd):
+    """The synthesis's common Lyapunov matrix, as a matrix for the vehicle + implemented
+    controller in SI coordinates [vehicle states (thesis order), wash-out states,
+    controller states].  P = Π₂Π₁⁻¹ with Π₁ = [[X, I], [Mᵀ, 0]], Π₂ = [[I, Y], [0, Nᵀ]] on
+    the design closed loop (scaled); its inverse restricted to the states that feed back
+    (the W_d filters only listen) is a dual Lyapunov matrix of the loop that is
+    implemented; the numpy margins of both vertices are recorded (the workbench re-checks
+    it on its own closed-loop model)."""
+    n = X.shape[0]
+    P = np.block([[np.eye(n), Y], [np.zeros((n, n)), N.T]]) @ np.linalg.inv(
+        np.block([[X, np.eye(n)], [M.T, np.zeros((n, n))]]))
+    P = 0.5 * (P + P.T)
+    margins = []
+    for A, Ak, Bk, Ck in vertices:
+        Acl = np.block([[A, B2s @ Ck], [Bk @ C2s, Ak]])
+        L = Acl.T @ P + P @ Acl
+        margins.append(float(np.linalg.eigvalsh(0.5 * (L + L.T)).max() / np.abs(L).max()))
+    Q = np.linalg.inv(P)
+    n = X.shape[0]
+    nv = n_plant - n_wd
+    keep = list(range(nv)) + list(range(n_plant, n)) + list(range(n, 2 * n))   # drop the W_d states
+    Qs = Q[np.ix_(keep, keep)]
+    # scaled → SI: plant and wash-out states x = sc·x_s; controller states are the controller's own
+    d = np.concatenate([sc[:nv], sc[n_plant:n], np.ones(n)])
+    Ps = np.linalg.inv(Qs)
+    Ps = 0.5 * (Ps + Ps.T)
+    # in SI coordinates P = D⁻¹·P_s·D⁻¹ (D = diag(scale)); kept scaled, where it is well
+    # conditioned (the certificate is invariant under the similarity)
+    return {"P_scaled": Ps.tolist(), "scale": d.tolist(), "design_margins_relative": margins,
+            "cond_P_scaled": float(np.linalg.cond(Ps))}
+
+
 def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, speed_range=("10 ft/s", "600 ft/s"),
-              sensors=None, noise=None, weights=None, roughness=None, solver="CLARABEL", gamma_start=50.0,
-              gamma_tol=0.1, name=None) -> Design:
+              sensors=None, noise=None, weights=None, roughness=None, washout_hz=0.05, solver="CLARABEL",
+              gamma_start=50.0, gamma_tol=0.1, name=None) -> Design:
     """Speed-scheduled LPV controller over ``speed_range`` (see module docstring); returns a
     :class:`Design` whose ``.controller`` is a :class:`ScheduledController`
     (``controller(speed)`` → ``control.StateSpace``; the vertex controllers in
@@ -187,6 +226,20 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
     for k, label in ((2, "B2"), (3, "C1"), (4, "C2"), (6, "D12"), (7, "D21")):
         if not np.allclose(mats[0][k], mats[1][k], rtol=1e-12, atol=0):
             raise ModelError(f"internal: {label} depends on the speed")
+    n_plant = A_v[0].shape[0]
+    n_wd = n_plant - len(plants.assemble(params, carbody, truck, yaw_secondary).dofs) * 2 + int(
+        np.sum(plants.assemble(params, carbody, truck, yaw_secondary).massless))
+    if washout_hz is not None:
+        # each measurement through s/(s + ω_w) before the controller: the implemented controller
+        # has zero static gain (steady curving is the passive vehicle's); part of the design
+        # plant, so the synthesis's guarantees cover the controller as implemented
+        ww = 2 * math.pi * washout_hz
+        ny = C2.shape[0]
+        A_v = [np.block([[A, np.zeros((n_plant, ny))], [C2, -ww * np.eye(ny)]]) for A in A_v]
+        B1_v = [np.vstack([B1, D21]) for B1 in B1_v]
+        B2 = np.vstack([B2, np.zeros((ny, B2.shape[1]))])
+        C1 = np.hstack([C1, np.zeros((C1.shape[0], ny))])
+        C2 = np.hstack([C2, -ww * np.eye(ny)])
     # scaling: actuators by effort level, sensors by noise level, states by SLICOT TB01ID
     # balancing of the vertex-summed system matrix, time by w0 (‖Â‖ ≈ 1): the LMIs see
     # A' = T⁻¹AT/w0, B' = T⁻¹B/√w0, C' = CT/√w0 (same H∞ norm, frequency axis scaled)
@@ -235,21 +288,47 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
         else:
             hi_g, best = mid, got
         steps += 1
-    (gamma, X, Y, verts, status), (recheck, recheck_xy) = (hi_g,) + best[0][1:], best[1]
+    (gamma, X, Y, verts, status, size0), (recheck, recheck_xy) = (hi_g,) + best[0][1:], best[1]
+    try:                                  # widen the strict margin at twice the smallest size
+        wide = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=gamma, solver=solver, coupling=1e-2,
+                      size=2 * size0)
+        m2 = _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma, wide[1], wide[2], wide[3])
+        if wide[4] == "optimal" and max(m2[0]) < min(max(recheck), 0) and m2[1] > 0:
+            X, Y, verts, status, (recheck, recheck_xy) = wide[1], wide[2], wide[3], wide[4], m2
+    except ModelError:
+        pass
     solve_s = time.perf_counter() - t0
     n = X.shape[0]
-    N = np.eye(n) - Y @ X                                       # M = I, M Nᵀ = I − X Y
-    Ni = np.linalg.inv(N)
+    # M Nᵀ = I − X Y split evenly (SVD): the closed-loop Lyapunov matrix stays well conditioned
+    U_, S_, Vt_ = np.linalg.svd(np.eye(n) - X @ Y)
+    Mf, N = U_ * np.sqrt(S_)[None, :], Vt_.T * np.sqrt(S_)[None, :]
+    Ni, MiT = np.linalg.inv(N), np.linalg.inv(Mf).T
     controllers = []
     states = [f"lpv_{i + 1}" for i in range(n)]
+    ny = len(sens)
+    wash = [f"lpv_wash_{i + 1}" for i in range(ny)] if washout_hz is not None else []
+    cert_vertices = []
     for V, A, (Ah, Bh, Ch) in zip((hi, lo), As, verts):
-        Ak = Ni @ (Ah - Bh @ C2s @ X - Y @ B2s @ Ch - Y @ A @ X)
-        Bk, Ck = Ni @ Bh, Ch
+        Ak = Ni @ (Ah - Bh @ C2s @ X - Y @ B2s @ Ch - Y @ A @ X) @ MiT
+        Bk, Ck = Ni @ Bh, Ch @ MiT
+        cert_vertices.append((A, Ak, Bk, Ck))
         # undo the scalings: time (w0), sensors (y_ref), actuators (u_ref); the controller's
         # own state coordinates need none
-        K = ct.ss(w0 * Ak, r * Bk / y_ref[None, :], r * u_ref[:, None] * Ck, np.zeros((len(acts), len(sens))),
-                  inputs=sens, outputs=acts, states=states, name="scheduled")
+        Ak_si, Bk_si, Ck_si = w0 * Ak, r * Bk / y_ref[None, :], r * u_ref[:, None] * Ck
+        if washout_hz is None:
+            K = ct.ss(Ak_si, Bk_si, Ck_si, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=states,
+                      name="scheduled")
+        else:                            # [x_h; x_k]: ẋ_h = −ω_w x_h + y, y_hp = y − ω_w x_h
+            ww = 2 * math.pi * washout_hz
+            Aw = np.block([[-ww * np.eye(ny), np.zeros((ny, n))], [-ww * Bk_si, Ak_si]])
+            Bw = np.vstack([np.eye(ny), Bk_si])
+            Cw = np.hstack([np.zeros((len(acts), ny)), Ck_si])
+            K = ct.ss(Aw, Bw, Cw, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=wash + states,
+                      name="scheduled")
         controllers.append((1.0 / V, K))
+    lyap = _closed_loop_lyapunov(cert_vertices, X, Y, Mf, N, B2s, C2s, sc, n_plant, n_wd)
+    lyap["states"] = list(first_order(plants.assemble(params, carbody, truck, yaw_secondary), lo).state_names) + \
+        [f"scheduled_{x}" for x in wash + states]
     sched = ScheduledController(controllers, name="scheduled")
     info = {"solver": f"cvxpy {solver}: polytopic LPV bounded-real LMIs (Apkarian–Gahinet), γ bisection",
             "status": status, "solve_time_s": solve_s, "gamma": gamma, "bisection_steps": steps,
@@ -257,6 +336,8 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
             "lmi_recheck_vertex_max_eig_relative": recheck, "lmi_recheck_XY_min_eig_relative": recheck_xy,
             "cond_N": float(np.linalg.cond(N)), "speed_range_m_s": [lo, hi], "schedule": SCHEDULE_RULE,
             "theta_vertices_s_per_m": [1.0 / hi, 1.0 / lo], "sensors": sens, "performance": znames,
-            "design_model": "envelope rail input (all axles at once) at the geometric-mean speed; W_d filters",
+            "design_model": "envelope rail input (all axles at once) at the geometric-mean speed; W_d filters"
+                            + ("" if washout_hz is None else f"; sensors washed out at {washout_hz:g} Hz"),
+            "washout_hz": washout_hz, "lyapunov": lyap,
             "weights": W.to_dict()}
     return Design(sched, "scheduled", None, info, name=name or f"scheduled LPV ({lo / 0.3048:.0f}–{hi / 0.3048:.0f} ft/s)")

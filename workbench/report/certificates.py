@@ -9,6 +9,7 @@ from plants.units import FT, MPH
 from ..certified_bound import largest_certified
 from ..certify import certify
 from ..robustness import robustness
+from ..scheduling import synthesis_certificate
 from .markdown import fmt, table
 
 #: Illustrative parameter spreads for the robustness check (not data): creep ±50 %,
@@ -31,12 +32,14 @@ def certificates(study) -> list:
             continue
         cert = certify(d.family, speed_range=(lo, hi))
         whole = d.synthesis is not None and d.synthesis.method in WHOLE_RANGE
-        bound = rob = None
+        bound = rob = own = None
         if whole:
             bound = largest_certified(d.family, speed_range=(lo, hi), quantity="damping", steps=6)
             rob = robustness(d.family, speeds=list(study.speeds), spread=_spread(d.family["params"]),
                              n_samples=study.robustness_samples, seed=0)
-        out.append((d.name, cert, bound, rob))
+        if d.synthesis is not None and d.synthesis.method == "scheduled":
+            own = synthesis_certificate(d.family, d.synthesis)
+        out.append((d.name, cert, bound, rob, own))
     return out
 
 
@@ -49,18 +52,22 @@ def certificates_md(items, study) -> list:
           "(smallest eigenvalue margin, threshold 1e-9 relative) and the closed loop checked on a dense "
           "eigenvalue grid. 'NOT certified' says why.", ""]
     rows = []
-    for name, c, b, _ in items:
+    for name, c, b, _, own in items:
         g = c.grid
-        rows.append([name, "**yes**" if c.certified else "no", c.lyapunov, fmt(c.min_margin, 3),
+        yes = c.certified or (own is not None and own["certified"])
+        form = c.lyapunov if c.certified else (own["lyapunov"] if own is not None and own["certified"] else c.lyapunov)
+        margin = c.min_margin if c.certified or own is None else min(own["margins"].values())
+        rows.append([name, "**yes**" if yes else "no", form, fmt(margin, 3),
                      fmt(g["max_real_pole_1_s"], 4), fmt(g["min_damping"], 3),
                      "—" if b is None else fmt(b.value, 3)])
     md.append(table(["design", "certified", "Lyapunov form", "smallest re-checked margin",
                      "grid max Re λ [1/s]", "grid min ζ", "largest certified ζ"], rows))
     md.append("")
-    for name, c, b, _ in items:
-        md.append(f"- {name}: {c.text()}" + ("" if b is None else f" {b.text()}"))
+    for name, c, b, _, own in items:
+        md.append(f"- {name}: {c.text()}" + ("" if b is None else f" {b.text()}")
+                  + ("" if own is None else f" Synthesis certificate: {own['text']}."))
     md.append("")
-    robust = [(n, r) for n, _, _, r in items if r is not None]
+    robust = [(n, r) for n, _, _, r, _ in items if r is not None]
     if robust:
         md += ["### Robustness over parameter spreads (Monte Carlo)", "",
                f"{study.robustness_samples:,} samples per speed (seed 0), batched eigenvalues; illustrative "

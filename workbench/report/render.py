@@ -32,6 +32,7 @@ from .certificates import certificates, certificates_md
 from .comparison import bounds_md, comparison_md
 from .markdown import fmt, provenance_md, slug, table
 from .saved import controller_files
+from .targets import targets_md
 from .writer import staged_directory
 
 F_HZ = np.logspace(-1, 2, 2000)
@@ -371,12 +372,15 @@ def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) 
             md += comparison_md(results, study)
         if bounds:
             md += bounds_md(bounds, study)
+        items = None
         if "certificates" in study.sections:
             items = certificates(study)
             md += certificates_md(items, study)
             cert_json = {n: {"certificate": c.to_dict(), "largest_certified": None if b is None else b.to_dict(),
-                             "robustness": None if r is None else r.to_dict()} for n, c, b, r in items}
+                             "robustness": None if r is None else r.to_dict(), "synthesis_certificate": own}
+                         for n, c, b, r, own in items}
             (tmp / "certificates.json").write_text(json.dumps(cert_json, indent=1, sort_keys=True, default=float) + "\n")
+        md += targets_md(results, study, items)
         md += md_designs
         md += provenance_md(study)
         (tmp / "report.md").write_text("\n".join(md) + "\n")

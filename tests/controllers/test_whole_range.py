@@ -1,0 +1,94 @@
+"""Whole-range designs on the RC-LMO baseline, checked by independent paths: the fixed
+structured law is stable on a dense eigenvalue grid 1–600 ft/s, certified by the vertex
+LMIs over 10–600 ft/s, leaves steady curving exactly the passive vehicle's, and reloads
+from its .mat to the same scorecard; the scheduled LPV controller follows the affine-in-1/V
+rule of its saved vertices, its synthesis Lyapunov matrix re-checks on the vehicle model,
+and its closed loop is stable on a dense grid over its range."""
+import numpy as np
+import pytest
+
+import workbench
+from controllers.design import SCHEDULE_RULE, fixed_structured, scheduled
+from controllers.io import load_controller
+from plants.realization import system_matrix
+from plants.units import FT
+from workbench.scheduling import synthesis_certificate, system_matrices
+
+
+@pytest.fixture(scope="module")
+def fixed_lmo(baseline):
+    return fixed_structured(baseline, "lmo")
+
+
+@pytest.fixture(scope="module")
+def sched_lmo(baseline):
+    return scheduled(baseline, "lmo", speed_range=("20 ft/s", "600 ft/s"), gamma_tol=0.5)
+
+
+def test_fixed_law_is_stable_and_certified_over_the_range(baseline, fixed_lmo):
+    fam = dict(params=baseline, carbody="lmo", controller=fixed_lmo)
+    V = np.linspace(1 * FT, 600 * FT, 3000)
+    a = np.linalg.eigvals(system_matrix(workbench.as_model(fam), V)).real.max(axis=-1)
+    assert a.max() < 0                                    # dense grid, independent of the LMI
+    assert fixed_lmo.info["least_damping_grid"] >= 0.05
+    cert = workbench.certify(fam, speed_range=("10 ft/s", "600 ft/s"))
+    assert cert.certified and cert.min_margin >= cert.threshold
+    assert all(t["met"] for t in fixed_lmo.info["targets"].values())
+
+
+def test_fixed_law_keeps_the_passive_curving(baseline, fixed_lmo):
+    """Wash-out: zero static gain, so the steady-curving equilibrium is the passive one."""
+    V = [10.0, 40.0, 80.0]
+    a = workbench.steady_curving(dict(params=baseline, carbody="lmo"), V).yR[""]
+    b = workbench.steady_curving(dict(params=baseline, carbody="lmo", controller=fixed_lmo), V).yR[""]
+    assert np.allclose(a, b, rtol=1e-9)
+
+
+def test_fixed_law_mat_reloads_to_the_same_scorecard(tmp_path, baseline, fixed_lmo):
+    K = load_controller(fixed_lmo.save(tmp_path / "whole-range-fixed-lmo.mat"))
+    fam = dict(params=baseline, carbody="lmo")
+    a = workbench.score(fam, fixed_lmo, speeds=["150 mph"], speed_range=("1 ft/s", "600 ft/s"))
+    b = workbench.score(fam, K, speeds=["150 mph"], speed_range=("1 ft/s", "600 ft/s"))
+    assert a.to_dict()["rows"] == b.to_dict()["rows"] and a.stability == b.stability
+
+
+def test_scheduled_controller_follows_its_vertices(tmp_path, sched_lmo):
+    """K(V) = K₁ + (θ − θ₁)/(θ₂ − θ₁)·(K₂ − K₁) with θ = 1/V, from the saved vertex files."""
+    from controllers.io import save_controller
+    S = sched_lmo.controller
+    files = []
+    for k, (theta, K) in enumerate(zip(S.theta, S.vertices)):
+        files.append(save_controller(tmp_path / f"v{k}.mat", K, method="scheduled", theta=theta,
+                                     schedule=SCHEDULE_RULE))
+    (K1, K2) = (load_controller(f) for f in files)
+    t1, t2 = K1.meta["theta"][0], K2.meta["theta"][0]
+    assert K1.meta["schedule"] == "affine in 1/V"
+    V = 75.0
+    x = (1 / V - t1) / (t2 - t1)
+    for m in "ABCD":
+        want = np.asarray(getattr(K1, m)) + x * (np.asarray(getattr(K2, m)) - np.asarray(getattr(K1, m)))
+        assert np.allclose(np.asarray(getattr(S(V), m)), want, rtol=1e-12, atol=0)
+
+
+def test_scheduled_closed_loop_is_certified_and_stable(baseline, sched_lmo):
+    fam = dict(params=baseline, carbody="lmo")
+    own = synthesis_certificate(fam, sched_lmo)
+    assert own["certified"] and min(own["margins"].values()) > 1e-9
+    lo, hi = sched_lmo.controller.speed_range_m_s
+    V = np.linspace(lo, hi, 400)
+    from workbench.scheduling import closed_model
+    direct = np.array([np.linalg.eigvals(system_matrix(closed_model(fam, sched_lmo.controller, v), v)).real.max()
+                       for v in V[::40]])
+    batched = np.linalg.eigvals(system_matrices(fam, sched_lmo.controller, V[::40])).real.max(axis=-1)
+    assert np.allclose(direct, batched, rtol=1e-8, atol=1e-10)        # affine interpolation = closure
+    assert np.linalg.eigvals(system_matrices(fam, sched_lmo.controller, V)).real.max() < 0
+    assert max(sched_lmo.info["lmi_recheck_vertex_max_eig_relative"]) < 0
+
+
+def test_scheduled_curving_is_the_passive_one(baseline, sched_lmo):
+    from workbench.scheduling import closed_model
+    fam = dict(params=baseline, carbody="lmo")
+    for v in (10.0, 60.0):
+        a = workbench.steady_curving(fam, [v]).yR[""]
+        b = workbench.steady_curving(closed_model(fam, sched_lmo.controller, v), [v]).yR[""]
+        assert np.allclose(a, b, rtol=1e-9)

@@ -1,0 +1,112 @@
+"""The targets of a whole-range design, each checked and said: met, or missed by how much.
+
+For every fixed or speed-scheduled design of the study (per vehicle): the certificate over
+the certification range; stability on the study's speed range (dense grid, closed loop);
+least damping over 20–600 ft/s; at each study speed the loop margins at every actuator
+(GM ≥ 6 dB both sides, |PM| ≥ 45°), the multi-loop disk margin (≥ 0.5), the control
+power (≤ 1 hp), the steady-curving error (≤ the passive vehicle's) and the RMS tracking
+error and ASD hunting peak against every thesis design of the same vehicle that is stable
+at that speed."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from plants.units import FT, INCH, MPH
+
+from .markdown import fmt, table
+
+THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
+WHOLE_RANGE = ("fixed", "scheduled")
+
+
+def _db(g):
+    return math.inf if g is None else 20 * math.log10(g)
+
+
+def _least_damping(design, lo, hi):
+    from ..scheduling import system_matrices
+    from ..scoring import damping_ratios
+    from ..family import as_model
+    from plants.realization import system_matrix
+    V = np.linspace(lo, hi, 600)
+    held = design.family.get("controller")
+    inner = getattr(held, "controller", held)
+    A = (system_matrices(design.family, inner, V) if getattr(inner, "scheduled", False)
+         else system_matrix(as_model(design.family), V))
+    z = damping_ratios(np.linalg.eigvals(A)).min(axis=-1)
+    k = int(np.argmin(z))
+    return float(z[k]), float(V[k])
+
+
+def targets_md(results, study, cert_items=None) -> list:
+    by_name = {r["name"]: r for r in results}
+    certs = {name: (c, own) for name, c, _, _, own in (cert_items or [])}
+    md = []
+    for d in study.designs:
+        if d.synthesis is None or d.synthesis.method not in WHOLE_RANGE or d.name not in by_name:
+            continue
+        r = by_name[d.name]
+        vehicle = (d.family["carbody"], d.family["truck"], d.family["yaw_secondary"])
+        peers = [x for x in study.designs if (x.family["carbody"], x.family["truck"], x.family["yaw_secondary"])
+                 == vehicle and x.controller.get("type", "none") in THESIS_TYPES and x.name in by_name]
+        passive = next((by_name[x.name] for x in peers if x.controller.get("type", "none") == "none"), None)
+        rows = []
+
+        def add(what, ok, detail):
+            rows.append([what, "met" if ok else "**NOT met**", detail])
+
+        if d.name in certs:
+            c, own = certs[d.name]
+            ok = c.certified or (own is not None and own["certified"])
+            how = ("vertex LMIs, re-checked" if c.certified else
+                   "the synthesis's Lyapunov matrix, re-checked" if ok else "; ".join(c.reasons)[:300])
+            add(f"certified stable {fmt(study.certify_range[0] / FT)}–{fmt(study.certify_range[1] / FT)} ft/s", ok, how)
+        st = r["stability"]
+        lo, hi = r["critical"]["speed_range_m_s"]
+        add(f"stable on a dense grid {fmt(lo / FT)}–{fmt(hi / FT)} ft/s", st["stable_over_range"],
+            f"{st['grid_points']} points; max Re λ {fmt(st['max_real_part_per_s'])} 1/s")
+        zmin, zat = _least_damping(d, 20 * FT, 600 * FT)
+        add("least damping ≥ 0.05 over 20–600 ft/s (600-point grid)", zmin >= 0.05,
+            f"ζ = {fmt(zmin)} at {fmt(zat / FT)} ft/s" + ("" if zmin >= 0.05 else f" (short by {fmt(0.05 - zmin)})"))
+        for i, v in enumerate(study.speeds):
+            s = r["speeds"][i]
+            mph = f"{fmt(v / MPH, 3)} mph"
+            if not s["stable"]:
+                add(f"{mph}: stable", False, s["status"])
+                continue
+            gu = min(_db(m["gain_margin_upper"]) for m in s["margins"].values())
+            gl = min(-_db(m["gain_margin_lower"]) if m["gain_margin_lower"] is not None else math.inf
+                     for m in s["margins"].values())
+            pm = min(abs(m["phase_margin_deg"]) if m["phase_margin_deg"] is not None else math.inf
+                     for m in s["margins"].values())
+            add(f"{mph}: GM ≥ 6 dB both sides, |PM| ≥ 45° at each actuator", gu >= 6 and gl >= 6 and pm >= 45,
+                f"worst GM +{fmt(gu, 3)} / −{fmt(gl, 3)} dB, worst |PM| {fmt(pm, 3)}°")
+            ml = (s.get("multiloop") or {}).get("disk_alpha")
+            add(f"{mph}: multi-loop disk margin ≥ 0.5", ml is not None and ml >= 0.5, f"α = {fmt(ml, 3)}")
+            add(f"{mph}: control power ≤ 1 hp", s["control_power_hp"] <= 1.0, f"{fmt(s['control_power_hp'])} hp")
+            if passive is not None and s.get("curving_yR_m2") and passive["speeds"][i].get("curving_yR_m2"):
+                mine = s["curving_yR_m2"]
+                ref = passive["speeds"][i]["curving_yR_m2"]
+                worst = max(abs(mine[k]) / abs(ref[k]) for k in mine)
+                add(f"{mph}: steady curving ≤ passive", worst <= 1 + 1e-9,
+                    f"worst truck |y_b·R| = {fmt(worst, 6)} × passive")
+            te = max(s["rms_te_m"].values()) / INCH
+            for p in peers:
+                ps = by_name[p.name]["speeds"][i]
+                if not ps["stable"]:
+                    continue
+                pte = max(ps["rms_te_m"].values()) / INCH
+                add(f"{mph}: RMS TE below {p.name}", te < pte, f"{fmt(te)} in vs {fmt(pte)} in ({fmt(te / pte, 3)}×)")
+                add(f"{mph}: ASD hunting peak below {p.name}", s["asd_peak_g2_per_hz"] < ps["asd_peak_g2_per_hz"],
+                    f"{fmt(s['asd_peak_g2_per_hz'])} vs {fmt(ps['asd_peak_g2_per_hz'])} g²/Hz "
+                    f"({fmt(s['asd_peak_g2_per_hz'] / ps['asd_peak_g2_per_hz'], 3)}×)")
+        met = sum(1 for x in rows if x[1] == "met")
+        md += [f"### Targets: {d.name}", "",
+               f"{met} of {len(rows)} targets met. Where one is not, the row says by how much.", ""]
+        md.append(table(["target", "verdict", "achieved"], rows))
+        md.append("")
+    if md:
+        md = ["## Whole-range designs against their targets", ""] + md
+    return md
