@@ -29,6 +29,7 @@ def gains_controller(gains, carbody: str = "lmo", *, name: str = "thesis_law") -
     """The relative-sensing part of the 18-gain law as a static controller (see module
     docstring); only the sensors and actuators with a nonzero gain appear.  Gains that are
     not relative (D1 ≠ D2, …, or any of D13–D18) raise :class:`ModelError`."""
+    carbody = carbody.lower() if isinstance(carbody, str) else carbody
     if carbody not in ("lmo", "rpb"):
         raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
     D = dict(zip(GAIN_NAMES, gain_vector(gains)))

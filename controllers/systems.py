@@ -19,7 +19,10 @@ def relative_steering_controller(params, eps, carbody: str = "lmo") -> ct.StateS
     as the plant's (suffix 1/2 on the RPB), so ``control.interconnect`` joins them.
     """
     g = relative_steering(params, eps)
-    sfx = [""] if carbody == "lmo" else ["1", "2"]
+    cb = carbody.lower() if isinstance(carbody, str) else carbody
+    if cb not in ("lmo", "rpb"):
+        raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
+    sfx = [""] if cb == "lmo" else ["1", "2"]
     inputs, outputs = [], []
     for s in sfx:
         inputs += [f"dy_rel{s}", f"dv_rel{s}", f"da_rel{s}"]

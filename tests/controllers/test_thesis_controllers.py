@@ -229,3 +229,12 @@ def test_gain_margins_are_where_stability_flips(baseline):
         a_hi = workbench.spectral_abscissa(model(1.01 * gm), [110.0])[0]
         assert (a_lo < 0) == below_stable and (a_hi < 0) == (not below_stable)
     assert 0 < m.delay_margin_s and 0 < m.disk_alpha < 2
+
+
+def test_steering_controller_carbody_is_checked(baseline):
+    """'LMO' (any case) gives the one-truck controller; anything else is refused by name."""
+    import controllers
+    K = controllers.relative_steering_controller(baseline, (1, 0, 0), carbody="LMO")
+    assert list(K.output_labels) == ["T_bc"] and list(K.input_labels) == ["dy_rel", "dv_rel", "da_rel"]
+    with pytest.raises(ValueError, match=r"carbody = 'bogie': expected 'lmo' or 'rpb'"):
+        controllers.relative_steering_controller(baseline, (1, 0, 0), carbody="bogie")
