@@ -21,29 +21,14 @@ def _design_lines(d) -> list:
                  f"actuators {', '.join(K.output_labels)}"
                  + (f"; design speed {s.speed_m_s / MPH:.0f} mph ({s.speed_m_s:.4g} m/s)" if s.speed_m_s else ""))
     i = s.info
-    lines.append(f"  solver {i.get('solver', '—')}: {i.get('status', '—')}")
-    if "h2_norm" in i:
-        h = i["h2_norm"]
-        lines.append(f"  H2 cost on the design model {_fmt(h['lyapunov'], 6)} (Lyapunov), "
-                     f"{_fmt(h['frequency_integration'], 6)} (frequency integration)")
-    if "gamma_recomputed" in i:
-        g = i["gamma_recomputed"]
-        lines.append(f"  H∞: γ {_fmt(i['gamma_solver'], 6)} (solver); ‖T_zw‖∞ {_fmt(g['slicot_ab13dd'], 6)} "
-                     f"(AB13DD), {_fmt(g['frequency_sweep'], 6)} (sweep)")
-    if "reduction" in i:
-        r = i["reduction"]
-        lines.append(f"  reduced {r['full_order']} → {r['order']} states (H2 {_fmt(r['h2_full'], 6)} → "
-                     f"{_fmt(r['h2_reduced'], 6)}, tolerance {r['tolerance']:g})")
-    if "spec_met" in i:
-        lines.append(f"  {i['spec']}: {'met' if i['spec_met'] else 'NOT met'} (slack {_fmt(i['spec_slack'], 3)})")
+    lines += [f"  {x}" for x in s.facts() if not x.startswith("design speed")]
+    if "margins_design_speed" in i:
         for a, m in i["margins_design_speed"].items():
             pm = "none" if m["phase_margin_deg"] is None else f"{m['phase_margin_deg']:.1f} deg"
             lines.append(f"    {a}: PM {pm}, disk α {m['disk_alpha']:.3f}")
     if "rms_design_model" in i:
         lines.append("  RMS on the design model: " + ", ".join(
             f"{k} {_fmt(v['value'])} {v['unit']}" for k, v in i["rms_design_model"].items()))
-    if i.get("note"):
-        lines.append(f"  note: {i['note']}")
     return lines
 
 

@@ -43,6 +43,37 @@ class Design:
     def speed_m_s(self):
         return None if self.problem is None else self.problem.speed
 
+    def facts(self) -> list:
+        """The design's re-checked facts as short phrases (for a report or a terminal)."""
+        i, out = self.info, []
+        g = lambda x, sig=6: "—" if x is None else f"{x:.{sig}g}"
+        out.append(f"solver {i.get('solver', '—')} ({i.get('status', '—')})")
+        if self.speed_m_s:
+            out.append(f"design speed {self.speed_m_s / 0.44704:.0f} mph ({self.speed_m_s:.4g} m/s)")
+        if "h2_norm" in i and i["h2_norm"]:
+            h = i["h2_norm"]
+            out.append(f"H2 cost on the design model {g(h['lyapunov'])} (Lyapunov) / "
+                       f"{g(h['frequency_integration'])} (frequency integration)")
+        if "gamma_recomputed" in i:
+            r = i["gamma_recomputed"]
+            out.append(f"γ = {g(i['gamma_solver'], 5)} (solver), ‖T_zw‖∞ = {g(r['slicot_ab13dd'])} (AB13DD) / "
+                       f"{g(r['frequency_sweep'])} (sweep)")
+        if "reduction" in i:
+            r = i["reduction"]
+            out.append(f"reduced {r['full_order']} → {r['order']} states (H2 {g(r['h2_full'])} → "
+                       f"{g(r['h2_reduced'])}, tolerance {r['tolerance']:g})")
+        if "spec_met" in i:
+            out.append(f"{i['spec']}: {'met' if i['spec_met'] else 'NOT met'} (slack {g(i['spec_slack'], 3)} dB/deg)")
+        if "targets" in i and isinstance(i["targets"], dict):
+            missed = [k for k, t in i["targets"].items() if not t["met"]]
+            out.append("tuning targets all met" if not missed else "tuning targets NOT met: " + ", ".join(missed))
+        if "gamma" in i and "lmi_recheck_vertex_max_eig_relative" in i:
+            out.append(f"LPV γ = {g(i['gamma'], 4)}; vertex LMIs re-checked in numpy (largest eigenvalue "
+                       f"{g(max(i['lmi_recheck_vertex_max_eig_relative']), 3)}, relative)")
+        if i.get("note"):
+            out.append(i["note"])
+        return out
+
     def to_dict(self) -> dict:
         K = self.controller
         return {"name": self.name, "method": self.method, "implementable": self.implementable,

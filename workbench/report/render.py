@@ -67,6 +67,7 @@ def analyze(design, study):
     if design.synthesis is not None:
         res["design"] = {"method": design.synthesis.method, "info": design.synthesis.info,
                          "speed_m_s": design.synthesis.speed_m_s}
+        res["facts"] = design.synthesis.facts()
     V = np.array(study.speeds)
     fed = sc.description["fed_actuators"]
     if sched is not None:            # one closed loop per speed: tables and loops, no single-model figures
@@ -195,25 +196,8 @@ def _controller_md(res, files):
         return ["No controller (passive)."]
     md = [f"Controller: {d['method']}, {d['states']} states, sensors {', '.join(d['sensors'])} → "
           f"actuators {', '.join(d['actuators'])}."]
-    info = res.get("design", {}).get("info", {})
-    if info:
-        bits = [f"solver {info.get('solver', '—')} ({info.get('status', '—')})"]
-        if res["design"]["speed_m_s"]:
-            bits.append(f"design speed {fmt(res['design']['speed_m_s'] / MPH, 3)} mph")
-        if "h2_norm" in info:
-            h = info["h2_norm"]
-            bits.append(f"H2 norm on the design model {fmt(h['lyapunov'], 6)} (Lyapunov) / "
-                        f"{fmt(h['frequency_integration'], 6)} (frequency integration)")
-        if "gamma_recomputed" in info:
-            g = info["gamma_recomputed"]
-            bits.append(f"γ = {fmt(info['gamma_solver'], 5)} (solver), ‖T_zw‖∞ = {fmt(g['slicot_ab13dd'], 6)} "
-                        f"(AB13DD) / {fmt(g['frequency_sweep'], 6)} (sweep)")
-        if "spec_met" in info:
-            bits.append(f"{info['spec']}: {'met' if info['spec_met'] else 'NOT met'} "
-                        f"(slack {fmt(info['spec_slack'], 3)} dB/deg)")
-        if info.get("note"):
-            bits.append(info["note"])
-        md.append("Design: " + "; ".join(bits) + ".")
+    if res.get("facts"):
+        md.append("Design: " + "; ".join(res["facts"]) + ".")
     if res["name"] in files:
         paths = files[res["name"]] if isinstance(files[res["name"]], list) else [files[res["name"]]]
         md.append("Saved: " + ", ".join(f"[`{f}`]({f})" for f in paths) + " (u = K y, plant signal names"
@@ -355,6 +339,8 @@ def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) 
         with Progress(len(study.designs), f"report {study.name}", progress) as bar:
             for d in scored:
                 res, objs = analyze(d, study)
+                if d.name in files:
+                    res["saved"] = files[d.name]
                 figs = _figures(d, res, objs, study, figdir, slug(d.name))
                 results.append(res)
                 md_designs += _design_md(res, figs, study, files)

@@ -1,0 +1,90 @@
+"""The committed design-study report (reports/designs/, from examples/design_study.toml):
+every saved controller reloads and closes with the vehicle to the committed scorecard
+numbers (the same scoring path, so agreement is to round-off); the scheduled controller's
+two vertex files rebuild the schedule by the stated rule; the whole-range files exist under
+the names external checks look for; and the report states each design's verdicts."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import plants
+import workbench
+from controllers.design import SCHEDULE_RULE, ScheduledController
+from controllers.io import load_controller
+
+REPORT = Path(__file__).resolve().parents[2] / "reports" / "designs"
+pytestmark = pytest.mark.skipif(not (REPORT / "numbers.json").exists(), reason="design report not generated")
+
+
+@pytest.fixture(scope="module")
+def numbers():
+    return {r["name"]: r for r in json.loads((REPORT / "numbers.json").read_text())}
+
+
+@pytest.fixture(scope="module")
+def files():
+    return sorted((REPORT / "controllers").glob("*.mat"))
+
+
+def _family(name, K):
+    carbody, truck = K.meta["carbody"], K.meta["truck"]
+    p = plants.thesis_example_vehicle() if "asymmetric" in name else plants.thesis_baseline()
+    return dict(params=p, carbody=carbody, truck=truck)
+
+
+def _row_without_margins(r):
+    return {k: v for k, v in r.items() if k not in ("margins", "multiloop")}
+
+
+def test_whole_range_files_exist(files):
+    names = {f.name for f in files}
+    for n in ("whole-range-fixed-rpb.mat", "whole-range-fixed-lmo.mat", "whole-range-scheduled-rpb-vertex1.mat",
+              "whole-range-scheduled-rpb-vertex2.mat"):
+        assert n in names, n
+
+
+def test_each_saved_controller_reloads_to_the_committed_scorecard(files, numbers):
+    """At 100 mph, every number of the scorecard row except the margins (checked elsewhere)
+    from the reloaded .mat equals the committed one (rtol 1e-9: same path, same inputs)."""
+    checked = 0
+    for f in files:
+        if "scheduled" in f.name:
+            continue
+        K = load_controller(f)
+        name = next(n for n, r in numbers.items() if r.get("saved") == f"controllers/{f.name}")
+        sc = workbench.score(_family(name, K), K, speeds=["100 mph"], speed_range=(1.0, 2.0), margins=False)
+        got, want = _row_without_margins(sc.rows[0]), _row_without_margins(numbers[name]["speeds"][0])
+        for key in ("stable", "status", "iso_awd_m_s2", "asd_peak_g2_per_hz", "control_power_w", "rms_te_m",
+                    "curving_yR_m2"):
+            if isinstance(want.get(key), float):
+                assert got[key] == pytest.approx(want[key], rel=1e-9), (f.name, key)
+            else:
+                assert got.get(key) == want.get(key) or np.allclose(list(got[key].values()),
+                                                                    list(want[key].values()), rtol=1e-9), (f.name, key)
+        checked += 1
+    assert checked >= 10
+
+
+def test_scheduled_vertices_rebuild_the_schedule(files, numbers):
+    v = [load_controller(f) for f in files if "scheduled-rpb" in f.name]
+    assert len(v) == 2 and all(K.meta["schedule"] == SCHEDULE_RULE for K in v)
+    S = ScheduledController([(K.meta["theta"][0], K) for K in v])
+    name = next(n for n, r in numbers.items() if "scheduled" in n and r["config"]["carbody"] == "rpb")
+    p = plants.thesis_baseline()
+    sc = workbench.score(dict(params=p, carbody="rpb"), S, speeds=["100 mph"], speed_range=(3.048, 182.88),
+                         margins=False)
+    want = numbers[name]["speeds"][0]
+    assert sc.rows[0]["iso_awd_m_s2"] == pytest.approx(want["iso_awd_m_s2"], rel=1e-9)
+    assert sc.stability["stable_over_range"]
+
+
+def test_report_states_certificates_and_targets():
+    md = (REPORT / "report.md").read_text()
+    for heading in ("## Comparison of designs", "## Certificates of stability over the speed range",
+                    "## Whole-range designs against their targets", "## Full-state bounds (not implementable)"):
+        assert heading in md
+    assert "whole-range fixed" in md and "whole-range scheduled" in md
+    for sentence in ("At 100 mph, ", "At 150 mph, ", "At 200 mph, "):
+        assert sentence in md
