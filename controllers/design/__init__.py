@@ -8,7 +8,7 @@ from .problem import DesignProblem
 from .reduce import reduce_order
 from .result import Design
 from .schedule import SCHEDULE_RULE, ScheduledController
-from .scheduled import scheduled
+from .lpv import scheduled
 from .weights import DesignWeights, weights_from
 
 __all__ = ["SCHEDULE_RULE", "Design", "DesignProblem", "DesignWeights", "ScheduledController",

@@ -233,13 +233,18 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
         # each measurement through s/(s + ω_w) before the controller: the implemented controller
         # has zero static gain (steady curving is the passive vehicle's); part of the design
         # plant, so the synthesis's guarantees cover the controller as implemented
+        # only the channels that read something in a steady curve (displacements, gyros);
+        # rates read zero there and pass straight through
         ww = 2 * math.pi * washout_hz
-        ny = C2.shape[0]
-        A_v = [np.block([[A, np.zeros((n_plant, ny))], [C2, -ww * np.eye(ny)]]) for A in A_v]
-        B1_v = [np.vstack([B1, D21]) for B1 in B1_v]
-        B2 = np.vstack([B2, np.zeros((ny, B2.shape[1]))])
-        C1 = np.hstack([C1, np.zeros((C1.shape[0], ny))])
-        C2 = np.hstack([C2, -ww * np.eye(ny)])
+        wsel = [i for i, nm in enumerate(sens) if signals.kind(nm) not in ("dv_rel", "domega_rel")]
+        nh = len(wsel)
+        E = np.zeros((nh, C2.shape[0]))
+        E[np.arange(nh), wsel] = 1.0
+        A_v = [np.block([[A, np.zeros((n_plant, nh))], [E @ C2, -ww * np.eye(nh)]]) for A in A_v]
+        B1_v = [np.vstack([B1, E @ D21]) for B1 in B1_v]
+        B2 = np.vstack([B2, np.zeros((nh, B2.shape[1]))])
+        C1 = np.hstack([C1, np.zeros((C1.shape[0], nh))])
+        C2 = np.hstack([C2, -ww * E.T])
     # scaling: actuators by effort level, sensors by noise level, states by SLICOT TB01ID
     # balancing of the vertex-summed system matrix, time by w0 (‖Â‖ ≈ 1): the LMIs see
     # A' = T⁻¹AT/w0, B' = T⁻¹B/√w0, C' = CT/√w0 (same H∞ norm, frequency axis scaled)
@@ -306,7 +311,9 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
     controllers = []
     states = [f"lpv_{i + 1}" for i in range(n)]
     ny = len(sens)
-    wash = [f"lpv_wash_{i + 1}" for i in range(ny)] if washout_hz is not None else []
+    if washout_hz is None:
+        wsel, nh = [], 0
+    wash = [f"lpv_wash_{sens[i]}" for i in wsel]
     cert_vertices = []
     for V, A, (Ah, Bh, Ch) in zip((hi, lo), As, verts):
         Ak = Ni @ (Ah - Bh @ C2s @ X - Y @ B2s @ Ch - Y @ A @ X) @ MiT
@@ -318,11 +325,11 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
         if washout_hz is None:
             K = ct.ss(Ak_si, Bk_si, Ck_si, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=states,
                       name="scheduled")
-        else:                            # [x_h; x_k]: ẋ_h = −ω_w x_h + y, y_hp = y − ω_w x_h
+        else:                            # [x_h; x_k]: ẋ_h = −ω_w x_h + E y, y_hp = y − ω_w Eᵀ x_h
             ww = 2 * math.pi * washout_hz
-            Aw = np.block([[-ww * np.eye(ny), np.zeros((ny, n))], [-ww * Bk_si, Ak_si]])
-            Bw = np.vstack([np.eye(ny), Bk_si])
-            Cw = np.hstack([np.zeros((len(acts), ny)), Ck_si])
+            Aw = np.block([[-ww * np.eye(nh), np.zeros((nh, n))], [-ww * Bk_si @ E.T, Ak_si]])
+            Bw = np.vstack([E, Bk_si])
+            Cw = np.hstack([np.zeros((len(acts), nh)), Ck_si])
             K = ct.ss(Aw, Bw, Cw, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=wash + states,
                       name="scheduled")
         controllers.append((1.0 / V, K))
