@@ -8,7 +8,11 @@ Prints, in one run and against baselines measured in the same run:
      speeds and one batched numpy.linalg.eigvals (the model is assembled once, not timed);
      the ratio (a)/(b) — the certificate proves every speed, the grid only its points;
  (c) workbench.robustness.robustness: samples/s, against a loop that assembles each sample
-     with plants.assemble and calls eigvals (timed on N_NAIVE samples).
+     with plants.assemble and calls eigvals (timed on N_NAIVE samples);
+ (d) synthesis times of the whole-range designs on RC-LMO (the fixed structured law tuned
+     over a speed grid; the scheduled LPV controller), each against a single-speed H2
+     synthesis (control.h2syn) of the same vehicle in the same run, and the certificate of
+     the designed fixed law against the dense grid, as in (a)/(b).
 Each time is the best of 3 runs (benchmarks/timing.py); the Monte Carlo runs once.
 """
 import platform
@@ -76,6 +80,25 @@ def main():
         print(f"{name:28s} at {V[0]:.0f} m/s: {rate:9.0f} samples/s batched, {naive_rate:7.0f} samples/s "
               f"per-sample assembly ({rate / naive_rate:.1f}×); stable {100 * res.fraction_stable[0]:.2f} %; "
               f"max |Δ max Re λ| on {N_NAIVE} samples {agree:.1e} 1/s")
+
+    print("\n(d) whole-range synthesis on RC-LMO (one run each) against a single-speed H2 synthesis")
+    from controllers.design import DesignProblem, fixed_structured, h2, scheduled
+    th2, _ = best(lambda: h2(DesignProblem(p, "lmo", speed="100 mph")), repeat=1)
+    print(f"{'H2 at 100 mph (baseline, DesignProblem + h2syn)':58s} {th2:8.2f} s")
+    tf, Kf = best(lambda: fixed_structured(p, "lmo"), repeat=1)
+    print(f"{'fixed structured law, tuned 20-600 ft/s':58s} {tf:8.2f} s  ({tf / th2:.0f}x H2)")
+    ts, Ks = best(lambda: scheduled(p, "lmo", speed_range=("20 ft/s", "600 ft/s")), repeat=1)
+    print(f"{'scheduled LPV 20-600 ft/s (gamma bisection, CLARABEL)':58s} {ts:8.2f} s  ({ts / th2:.0f}x H2); "
+          f"gamma {Ks.info['gamma']:.3g}, {Ks.info['bisection_steps']} bisection steps")
+    fam = dict(params=p, controller=Kf)
+    rng = (10 * 0.3048, 600 * 0.3048)
+    ta, c = best(lambda: certify(fam, speed_range=rng))
+    model = as_model(fam)
+    V = np.linspace(*rng, N_GRID)
+    tb, lam = best(lambda: np.linalg.eigvals(system_matrix(model, V)))
+    print(f"certify the fixed law over 10-600 ft/s: {'certified' if c.certified else 'not certified'} "
+          f"({c.lyapunov}) {ta:.3f} s vs eigenvalues at {N_GRID} speeds {tb:.4f} s ({ta / tb:.1f}x); "
+          f"grid max Re {lam.real.max():.4g} 1/s")
 
 
 if __name__ == "__main__":

@@ -18,8 +18,9 @@ geometric-mean speed; sensor noise and performance weights as in :class:`DesignP
 
 Numerics: actuators scaled by their effort levels, sensors by their noise levels, states by
 SLICOT TB01ID balancing of the vertex-summed system matrix and time by w0 (so the LMIs see
-entries of order one); γ found by bisection on feasibility problems (each accepted only
-with solver status 'optimal' and a numpy re-check of every LMI), each with X, Y bounded and
+entries of order one); γ bracketed by one minimum-γ solve, then found by bisection on
+feasibility problems (each accepted only with solver status 'optimal' and a numpy re-check
+of every LMI), each with X, Y bounded and
 [[X, I], [I, Y]] ⪰ 0.01·I so that N = I − YX stays well conditioned.
 """
 from __future__ import annotations
@@ -123,10 +124,10 @@ def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", co
                       [M31, M32, -g * np.eye(nw), M43.T],
                       [M41, M42, M43, -g * np.eye(nz)]])
         cons.append(0.5 * (Mi + Mi.T) << -eps * np.eye(Mi.shape[0]))   # strict, well above round-off
+    cons += [X << 1e3 * I_n, Y << 1e3 * I_n]
     if gamma is None:
         obj = cp.Minimize(g)
     else:   # bounded X, Y and small controller variables: no needlessly fast controller modes
-        cons += [X << 1e3 * I_n, Y << 1e3 * I_n]
         norms = sum(cp.norm(a, "fro") + cp.norm(b, "fro") + cp.norm(c, "fro") for a, b, c in verts)
         if size is None:
             obj = cp.Minimize(norms)
@@ -276,15 +277,24 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
         margins = _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gam, out[1], out[2], out[3])
         return (out, margins) if max(margins[0]) < 0 and margins[1] > 0 else None
 
-    hi_g, best = gamma_start, None
+    # γ search: the smallest γ of the bounded problem (one solve, accuracy not required) brackets
+    # the bisection from below; without it, from gamma_start upwards by ×4
+    lo_g, hi_g, grow = 0.0, gamma_start, 4.0
+    try:
+        g_min = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=None, solver=solver, coupling=1e-2)[0]
+        if math.isfinite(g_min) and g_min > 0:
+            lo_g, hi_g, grow = 0.9 * g_min, 1.25 * g_min, 1.5
+    except ModelError:
+        pass
+    best = None
     for _ in range(6):                                          # find a feasible γ
         best = attempt(hi_g)
         if best is not None:
             break
-        hi_g *= 4
+        lo_g, hi_g = hi_g, hi_g * grow
     if best is None:
         raise ModelError(f"scheduled synthesis: no γ up to {hi_g:.3g} gave a re-checked solution ({solver})")
-    lo_g, steps = 0.0, 0
+    steps = 0
     while hi_g - lo_g > gamma_tol * hi_g and steps < 12:
         mid = 0.5 * (lo_g + hi_g)
         got = attempt(mid)
