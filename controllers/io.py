@@ -19,30 +19,48 @@ _META = ("carbody", "truck", "yaw_secondary", "method", "schedule")
 
 def save_controller(path, K: ct.StateSpace, *, method: str = "given", speed_m_s=None, carbody=None,
                     truck=None, yaw_secondary=None, **extra) -> Path:
-    """Write ``K`` (a named ``control.StateSpace``) to ``path`` (.mat or .npz)."""
+    """Write ``K`` (a named ``control.StateSpace``, or a :class:`Design` holding one) to
+    ``path`` (.mat or .npz).  Refused: unnamed signals (``u[0]``), non-finite matrices, a
+    scheduled controller (save its vertices, each with ``theta``), a missing directory."""
     path = Path(path)
+    K = getattr(K, "controller", K) if not isinstance(K, ct.StateSpace) else K
+    if getattr(K, "scheduled", False):
+        raise ModelError(f"{path}: a scheduled controller is saved as its vertex controllers (one file each, with "
+                         "theta = 1/V and schedule = 'affine in 1/V'), which Design.save writes")
+    if not isinstance(K, ct.StateSpace):
+        raise ModelError(f"{path}: expected a named control.StateSpace or a Design, got {type(K).__name__}")
+    if path.suffix not in (".mat", ".npz"):
+        raise ModelError(f"{path}: expected a .mat or .npz file name")
+    if not path.parent.is_dir():
+        raise ModelError(f"{path}: the directory {path.parent} does not exist")
+    unnamed = [x for x in list(K.input_labels) + list(K.output_labels) if x.startswith(("u[", "y["))]
+    if unnamed:
+        raise ModelError(f"{path}: signals {unnamed} are not plant signal names (name the controller's inputs "
+                         "after the sensors and its outputs after the actuators)")
     data = {"A": np.asarray(K.A, float).reshape(K.nstates, K.nstates),
             "B": np.asarray(K.B, float).reshape(K.nstates, K.ninputs),
             "C": np.asarray(K.C, float).reshape(K.noutputs, K.nstates),
             "D": np.asarray(K.D, float).reshape(K.noutputs, K.ninputs),
             "inputs": list(K.input_labels), "outputs": list(K.output_labels), "method": method,
             "name": K.name}
+    for key in ("A", "B", "C", "D"):
+        if not np.all(np.isfinite(data[key])):
+            raise ModelError(f"{path}: the controller's {key} holds NaN or inf")
     for key, val in (("carbody", carbody), ("truck", truck), ("yaw_secondary", yaw_secondary)):
         if val is not None:
             data[key] = val
     if speed_m_s is not None:
         data["speed_m_s"] = np.atleast_1d(np.asarray(speed_m_s, float))
     for key, val in extra.items():
-        data[key] = val
+        if val is not None:
+            data[key] = val
     if path.suffix == ".mat":
         mat = dict(data)
         mat["inputs"] = np.array(data["inputs"], dtype=object)
         mat["outputs"] = np.array(data["outputs"], dtype=object)
         scipy.io.savemat(path, mat, oned_as="column")
-    elif path.suffix == ".npz":
-        np.savez(path, **{k: (np.array(v) if isinstance(v, (list, str)) else v) for k, v in data.items()})
     else:
-        raise ModelError(f"{path}: expected a .mat or .npz file name")
+        np.savez(path, **{k: (np.array(v) if isinstance(v, (list, str)) else v) for k, v in data.items()})
     return path
 
 
@@ -59,10 +77,37 @@ def _names(x, path, key):
     out = []
     for v in a:
         v = np.asarray(v).ravel()
-        out.append(str(v[0]) if v.size else "")
+        if v.size and not isinstance(v[0], str):
+            raise ModelError(f"{path}: '{key}' holds {v[0]!r}; expected signal names (text)")
+        out.append(str(v[0]).strip() if v.size else "")
     if not all(out):
         raise ModelError(f"{path}: '{key}' holds an empty name")
     return out
+
+
+def _matrix(raw, key, shape, path):
+    """``raw[key]`` as a finite real matrix of exactly ``shape`` (a vector is accepted where
+    one dimension is 1 and, for an empty shape, any empty array); the error names the file,
+    the matrix and both shapes."""
+    try:
+        M = np.asarray(raw[key])
+        if np.iscomplexobj(M):
+            raise ModelError(f"{path}: {key} is complex; a controller's matrices are real")
+        M = M.astype(float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{path}: {key} is not numeric ({np.asarray(raw[key]).dtype})") from None
+    if M.size == 0 and 0 in shape:
+        return np.zeros(shape)
+    if M.shape != shape:
+        if not (M.ndim <= 1 and 1 in shape and M.size == shape[0] * shape[1]):
+            what = {"A": "states × states", "B": "states × inputs", "C": "outputs × states",
+                    "D": "outputs × inputs"}[key]
+            raise ModelError(f"{path}: {key} is {'×'.join(map(str, M.shape)) or 'a scalar'}, expected "
+                             f"{shape[0]}×{shape[1]} ({what}, from the names and A)")
+        M = M.reshape(shape)
+    if not np.all(np.isfinite(M)):
+        raise ModelError(f"{path}: {key} holds NaN or inf")
+    return M
 
 
 def load_controller(path) -> ct.StateSpace:
@@ -72,37 +117,40 @@ def load_controller(path) -> ct.StateSpace:
     path = Path(path)
     if not path.exists():
         raise ModelError(f"{path}: no such controller file")
+    if path.suffix not in (".mat", ".npz"):
+        raise ModelError(f"{path}: expected a .mat or .npz file")
     try:
         if path.suffix == ".mat":
             raw = scipy.io.loadmat(path)
-        elif path.suffix == ".npz":
+        else:
             with np.load(path, allow_pickle=False) as z:
                 raw = {k: z[k] for k in z.files}
-        else:
-            raise ModelError(f"{path}: expected a .mat or .npz file")
-    except (ValueError, OSError) as exc:
-        raise ModelError(f"{path}: cannot read ({exc})") from None
+    except Exception as exc:     # scipy raises ValueError, IndexError, TypeError on foreign files
+        raise ModelError(f"{path}: cannot read it as a {path.suffix} file ({type(exc).__name__}: {exc})") from None
     for key in ("D", "inputs", "outputs"):
         if key not in raw:
             raise ModelError(f"{path}: missing '{key}' (a controller file needs A, B, C, D, inputs, outputs)")
     ins, outs = _names(raw["inputs"], path, "inputs"), _names(raw["outputs"], path, "outputs")
-    D = np.asarray(raw["D"], float).reshape(len(outs), len(ins)) if np.size(raw["D"]) == len(outs) * len(ins) \
-        else None
-    if D is None:
-        raise ModelError(f"{path}: D is {np.shape(raw['D'])}, expected {len(outs)}×{len(ins)} (outputs × inputs)")
-    A = np.asarray(raw.get("A", np.zeros((0, 0))), float)
-    n = A.shape[0] if A.size else 0
-    A = A.reshape(n, n) if n else np.zeros((0, 0))
-    B = np.asarray(raw.get("B", np.zeros((0, len(ins)))), float)
-    C = np.asarray(raw.get("C", np.zeros((len(outs), 0))), float)
-    if n and (B.size != n * len(ins) or C.size != len(outs) * n):
-        raise ModelError(f"{path}: B is {B.shape}, C is {C.shape}; expected {n}×{len(ins)} and {len(outs)}×{n}")
-    B = B.reshape(n, len(ins))
-    C = C.reshape(len(outs), n)
+    for key, names in (("inputs", ins), ("outputs", outs)):
+        if len(set(names)) != len(names):
+            raise ModelError(f"{path}: '{key}' repeats a name ({names})")
+    D = _matrix(raw, "D", (len(outs), len(ins)), path)
+    A0 = np.asarray(raw.get("A", np.zeros((0, 0))))
+    if A0.ndim != 2 and A0.size > 1 or (A0.ndim == 2 and A0.shape[0] != A0.shape[1]):
+        raise ModelError(f"{path}: A is {'×'.join(map(str, A0.shape))}, expected square (states × states)")
+    n = (A0.shape[0] if A0.ndim == 2 else 1) if A0.size else 0
+    A = _matrix(raw, "A", (n, n), path) if "A" in raw else np.zeros((0, 0))
+    B = _matrix(raw, "B", (n, len(ins)), path) if "B" in raw else np.zeros((n, len(ins)))
+    C = _matrix(raw, "C", (len(outs), n), path) if "C" in raw else np.zeros((len(outs), n))
+    if n and ("B" not in raw or "C" not in raw):
+        raise ModelError(f"{path}: A has {n} states but {'B' if 'B' not in raw else 'C'} is missing")
     name = _text(raw["name"]) if "name" in raw else path.stem.replace(".", "_").replace("-", "_")
     K = ct.ss(A, B, C, D, inputs=ins, outputs=outs, name=name.replace(".", "_") or "controller")
     K.meta = {k: _text(raw[k]) for k in _META if k in raw}
     for key in ("speed_m_s", "theta"):
         if key in raw:
-            K.meta[key] = np.asarray(raw[key], float).ravel().tolist()
+            try:
+                K.meta[key] = np.asarray(raw[key], float).ravel().tolist()
+            except (TypeError, ValueError):
+                raise ModelError(f"{path}: '{key}' is not numeric ({_text(raw[key])!r})") from None
     return K

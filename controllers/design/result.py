@@ -82,7 +82,22 @@ class Design:
                 "problem": None if self.problem is None else self.problem.to_dict(), "info": self.info}
 
     def save(self, path):
-        """Write the controller to ``.mat`` (MATLAB) or ``.npz`` (see :mod:`controllers.io`)."""
+        """Write the controller to ``.mat`` (MATLAB) or ``.npz`` (see :mod:`controllers.io`);
+        a speed-scheduled controller as its two vertex files ``<stem>-vertex1`` (low speed,
+        θ = 1/V large) and ``-vertex2``, each with ``theta`` and ``schedule``; returns the path
+        or the list of paths."""
+        from pathlib import Path
+
         from ..io import save_controller
         cfg = {} if self.problem is None else self.problem.config
-        return save_controller(path, self.controller, method=self.method, speed_m_s=self.speed_m_s, **cfg)
+        K = self.controller
+        if getattr(K, "scheduled", False):
+            from .schedule import SCHEDULE_RULE
+            path = Path(path)
+            out = []
+            for k, (theta, Kv) in enumerate(sorted(zip(K.theta, K.vertices), key=lambda t: -t[0]), start=1):
+                out.append(save_controller(path.with_name(f"{path.stem}-vertex{k}{path.suffix}"), Kv,
+                                           method=self.method, speed_m_s=list(K.speed_range_m_s), theta=theta,
+                                           schedule=SCHEDULE_RULE, **cfg))
+            return out
+        return save_controller(path, K, method=self.method, speed_m_s=self.speed_m_s, **cfg)

@@ -99,8 +99,21 @@ def test_controller_file_errors_name_the_file(tmp_path):
     data = dict(np.load(p))
     data["D"] = np.zeros((3, 3))
     np.savez(tmp_path / "bad.npz", **data)
-    with pytest.raises(ValueError, match=r"bad.npz: D is \(3, 3\), expected 1×2"):
+    with pytest.raises(ValueError, match=r"bad.npz: D is 3×3, expected 1×2"):
         load_controller(tmp_path / "bad.npz")
+    # a dynamic law stored the other way round (B as inputs × states) is refused, not reshaped
+    K3 = ct.ss([[-1.0, 0], [0, -2.0]], [[1.0, 0], [0, 1.0]], [[1.0, 1.0]], [[0.0, 0.0]],
+               inputs=["dy_rel", "dv_rel"], outputs=["T_bc"], name="k3")
+    data = dict(np.load(save_controller(tmp_path / "k3.npz", K3)))
+    data["B"] = np.zeros((2, 2))
+    data["C"] = np.array([[1.0], [1.0]])
+    np.savez(tmp_path / "bad3.npz", **data)
+    with pytest.raises(ValueError, match=r"bad3.npz: C is 2×1, expected 1×2 \(outputs × states"):
+        load_controller(tmp_path / "bad3.npz")
+    data["C"], data["D"] = np.array([[1.0, 1.0]]), np.array([[0.0], [0.0]])
+    np.savez(tmp_path / "bad4.npz", **data)
+    with pytest.raises(ValueError, match=r"bad4.npz: D is 2×1, expected 1×2"):
+        load_controller(tmp_path / "bad4.npz")
     with pytest.raises(ValueError, match=r"nope.mat: no such controller file"):
         load_controller(tmp_path / "nope.mat")
     K2 = ct.ss([], [], [], [[1.0]])
