@@ -22,6 +22,8 @@ from plants.control_law import gain_vector, GAIN_NAMES
 _RELATIVE = (("D1", "D2", "T_bc", "dy_rel"), ("D3", "D4", "T_bc", "dv_rel"),
              ("D5", "D6", "T_bc", "da_rel"), ("D7", "D8", "F_bc", "dphi_rel"),
              ("D9", "D10", "F_bc", "domega_rel"), ("D11", "D12", "F_bc", "dalpha_rel"))
+#: Plant outputs measured from the rail (absolute positions, tracking error): not sensors.
+RAIL_RELATIVE = ("y_c", "phi_c", "y_b", "phi_b", "te")
 _ABSOLUTE = ("D13", "D14", "D15", "D16", "D17", "D18")
 
 
@@ -56,10 +58,17 @@ def as_controller(obj) -> ct.StateSpace:
     """``obj`` as a named ``control.StateSpace`` (u = K y): a StateSpace, or anything with a
     ``controller`` attribute that is one (a :class:`controllers.Design`).  Default signal
     names (``u[0]``, ``y[0]``) are refused: a controller closes with the plant by name."""
+    if getattr(obj, "implementable", True) is False:
+        raise ModelError(f"{getattr(obj, 'name', 'this design')!r} is a full-state bound (it reads the design "
+                         "plant's states, the rail ahead included): no vehicle can carry it; its numbers are in "
+                         "Design.info")
     K = getattr(obj, "controller", obj)
-    if callable(K) and not isinstance(K, ct.StateSpace):
+    if getattr(K, "scheduled", False):
         raise ModelError("this controller is scheduled on the speed: take controller(speed) at one speed, "
                          "or score it with workbench.score(...)")
+    if isinstance(K, ct.TransferFunction):
+        raise ModelError("controller: a TransferFunction has no signal names; convert it with control.ss(...) "
+                         "and name its inputs after the plant's sensors and its outputs after the actuators")
     if not isinstance(K, ct.StateSpace):
         raise ModelError(f"controller: expected a control.StateSpace or a Design, got {type(K).__name__}")
     if not K.isctime():
@@ -68,4 +77,9 @@ def as_controller(obj) -> ct.StateSpace:
         if label.startswith(("u[", "y[")):
             raise ModelError(f"controller signal {label!r}: name the inputs after the plant's sensors and the "
                              "outputs after its actuators (inputs=[...], outputs=[...])")
+    for label in K.input_labels:
+        base = label.rstrip("12") if label not in RAIL_RELATIVE else label
+        if base in RAIL_RELATIVE:
+            raise ModelError(f"controller input {label!r}: a position relative to the rail, which no sensor on "
+                             "the vehicle measures; read relative truck–carbody, gyro or accelerometer signals")
     return K

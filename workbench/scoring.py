@@ -222,14 +222,18 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
         raise ModelError(f"family: expected a mapping of plants.build arguments, got {type(family).__name__}")
     V = speeds_to_si(speeds, "speeds")
     rng = (1.0, 1.5 * float(V.max())) if speed_range is None else tuple(speeds_to_si(speed_range, "speed_range"))
+    if len(rng) != 2 or not rng[0] < rng[1]:
+        raise ModelError(f"speed_range = {speed_range!r}: expected (low, high) with low < high")
+    if isinstance(n_grid, bool) or not isinstance(n_grid, (int, np.integer)) or n_grid < 3:
+        raise ModelError(f"n_grid = {n_grid!r}: expected a whole number ≥ 3 (grid points of the stability scan)")
+    if controller is not None and family.get("controller") is not None:
+        raise ModelError("family already holds a controller; pass it once")
     held = controller if controller is not None else family.get("controller")
     if getattr(getattr(held, "controller", held), "scheduled", False):
         from .scheduling import score_scheduled
         return score_scheduled(family, held, V, rng, name=name, n_grid=n_grid, margins=margins)
     fam = dict(family)
     if controller is not None:
-        if fam.get("controller") is not None:
-            raise ModelError("family already holds a controller; pass it once")
         fam["controller"] = controller
     model = as_model(fam)
     desc = _describe(model, fam.get("controller"))

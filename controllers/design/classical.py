@@ -24,6 +24,7 @@ from plants import ModelError
 from plants.loops import return_ratio, siso_margins
 
 from .result import Design
+from . import options as opt
 from . import signals
 
 GM_DB, PM_DEG = 6.0, 45.0
@@ -66,6 +67,9 @@ def loop_shaping(problem, *, sensor: str = "dphi_rel", crossover_hz: float = 2.0
     'omega_b') to each of the problem's actuators, crossover at ``crossover_hz`` (see the
     module docstring).  ``info`` records the margins of every loop and whether the
     specification is met (and by how much it is missed if not)."""
+    if not isinstance(sensor, str) or sensor != signals.kind(sensor):
+        raise ModelError(f"loop_shaping: sensor = {sensor!r}: give the sensor kind without a truck suffix "
+                         "(e.g. 'dphi_rel'); the same law acts on each truck's actuator")
     kind = signals.kind(sensor)
     sfx = [a[len(a.rstrip("12")):] for a in problem.actuators]
     if len({a.rstrip("12") for a in problem.actuators}) != 1:
@@ -74,9 +78,14 @@ def loop_shaping(problem, *, sensor: str = "dphi_rel", crossover_hz: float = 2.0
     for s in sens:
         if s not in problem.model.outputs:
             raise ModelError(f"loop_shaping: sensor {s!r} is not an output of this vehicle")
-    for label, v in (("crossover_hz", crossover_hz), ("washout_hz", washout_hz)):
-        if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
-            raise ModelError(f"loop_shaping: {label} = {v!r}: expected a finite frequency > 0 (Hz)")
+        if s not in problem.sensors:
+            raise ModelError(f"loop_shaping: sensor {s!r} is not among the problem's sensors "
+                             f"{list(problem.sensors)}; pass sensor= one of their kinds")
+    crossover_hz = opt.number(crossover_hz, "loop_shaping: crossover_hz", unit="Hz", lo=0)
+    washout_hz = opt.number(washout_hz, "loop_shaping: washout_hz", unit="Hz", lo=0)
+    if isinstance(ratios, str) or not hasattr(ratios, "__iter__") or not list(ratios):
+        raise ModelError(f"loop_shaping: ratios = {ratios!r}: expected a list of lead ratios > 0")
+    ratios = [opt.number(a, "loop_shaping: ratios[]", lo=0) for a in ratios]
     if washout_hz >= crossover_hz:
         raise ModelError(f"loop_shaping: washout_hz = {washout_hz} must lie below crossover_hz = {crossover_hz}")
     P = problem.vehicle_plant(sens)

@@ -41,6 +41,7 @@ from plants.units import speed_to_si
 from .check import achieved
 from .problem import DesignProblem
 from .result import Design
+from . import options as opt
 from . import signals
 
 KINDS = ("dphi_rel", "domega_rel", "dy_rel", "dv_rel", "omega_b")
@@ -162,13 +163,29 @@ def fixed_structured(params, carbody="rpb", truck="rc", yaw_secondary="parallel"
     ``info`` has the gains with units, the least damping over ``speed_range``, the exact
     margins and the H2 cost (two paths) at each design speed, and for every target whether
     it is met and by how much — never a silent pass."""
+    if carbody not in ("lmo", "rpb"):
+        raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
+    sensors = opt.names(sensors, "sensors")
+    for s in sensors:
+        if s != signals.kind(s):
+            raise ModelError(f"fixed_structured: sensor {s!r}: give the kind without a truck suffix (the same law "
+                             f"acts on each truck): one of {list(KINDS)}")
     kinds = tuple(signals.kind(s) for s in sensors)
     for k in kinds:
         if k not in KINDS:
             raise ModelError(f"fixed_structured: sensor {k!r}: the structure takes {list(KINDS)}")
     kinds = tuple(k for k in KINDS if k in kinds)                 # the law's own signal order
-    if not (0 < washout_hz < 1.0):
-        raise ModelError(f"washout_hz = {washout_hz!r}: expected a corner in (0, 1) Hz (below hunting)")
+    washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0)
+    rolloff_hz = opt.number(rolloff_hz, "rolloff_hz", unit="Hz", lo=0, allow_none=True)
+    lead = opt.flag(lead, "lead")
+    opt.speed_pair(speed_range, "speed_range")
+    opt.speed_pair(low_range, "low_range")
+    design_speeds = opt.speed_list(design_speeds, "design_speeds")
+    zeta_min = opt.number(zeta_min, "zeta_min", lo=0, hi=1)
+    gm_db = opt.number(gm_db, "gm_db (dB)", lo=0)
+    pm_deg = opt.number(pm_deg, "pm_deg (deg)", lo=0, hi=90)
+    disk_multi = opt.number(disk_multi, "disk_multi", lo=0, hi=2)
+    maxiter = opt.whole(maxiter, "maxiter")
     omega = np.logspace(-2, 3, 400)
     T = _Tuner(params, carbody, truck, yaw_secondary, kinds, washout_hz, rolloff_hz, speed_range,
                [speed_to_si(v) for v in design_speeds], low_range, weights, noise, omega)

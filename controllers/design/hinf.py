@@ -27,6 +27,7 @@ from plants.lti import Response
 
 from .check import achieved, balanced
 from .lqg import _check_effort
+from . import options as opt
 from .norms import closed_loop
 from .result import Design
 from .scaling import scale
@@ -37,6 +38,9 @@ class SynthesisError(ModelError):
 
 
 def _child(conn, name, args, kwargs):
+    import signal
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)      # the parent's handlers are not the child's
+    signal.signal(signal.SIGINT, signal.SIG_IGN)       # Ctrl-C is the parent's to handle
     try:
         import slycot
         conn.send(("ok", getattr(slycot, name)(*args, **kwargs)))
@@ -48,6 +52,7 @@ def _child(conn, name, args, kwargs):
 
 def run_slicot(name, *args, time_limit_s: float = 60.0, **kwargs):
     """Call ``slycot.<name>(*args)`` in a child process; kill it after ``time_limit_s``."""
+    time_limit_s = opt.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
     ctx = mp.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(child, name, args, kwargs), daemon=True)
@@ -171,6 +176,8 @@ def hinf(problem, *, method: str = "optimal", gamma_tol: float = 1e-2, time_limi
     """
     if method not in ("optimal", "bisection"):
         raise ModelError(f"method = {method!r}: expected 'optimal' or 'bisection'")
+    gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+    opt.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
     _check_effort(problem)
     sp = scale(problem)
     A, B, C, D = _zero_d22(sp)

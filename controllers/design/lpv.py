@@ -34,8 +34,8 @@ import numpy as np
 import plants
 from plants import ModelError
 from plants.realization import first_order
-from plants.units import speed_to_si
 
+from . import options as opt
 from . import signals
 from .problem import wd_design_filter
 from .result import Design
@@ -205,16 +205,24 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
     (``controller(speed)`` → ``control.StateSpace``; the vertex controllers in
     ``controller.vertices``).  ``info`` records γ, the solver status and the numpy re-check
     of every vertex LMI with the solved variables."""
-    lo, hi = (speed_to_si(v) for v in speed_range)
-    if not 0 < lo < hi:
-        raise ModelError(f"speed_range = {speed_range!r}: expected 0 < low < high")
+    lo, hi = opt.speed_pair(speed_range, "speed_range")
+    if carbody not in ("lmo", "rpb"):
+        raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
     sfx = [""] if carbody == "lmo" else ["1", "2"]
-    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in sensors)
+    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in opt.names(sensors, "sensors"))
+    if len(set(kinds)) != len(kinds):
+        raise ModelError(f"sensors = {sensors!r}: each kind once (the per-truck copies are added)")
+    if "omega_c" in kinds:
+        raise ModelError("scheduled synthesis: 'omega_c' (carbody yaw-rate gyro) is not taken: the synthesis "
+                         f"uses per-truck sensors {list(DEFAULT_SENSORS)}")
     sens = [f"{k}{s}" for s in sfx for k in kinds]
-    if carbody == "rpb" and "omega_c" in kinds:
-        raise ModelError("scheduled synthesis: give 'omega_c' once (it is not per truck)")
-    noise = dict(noise or {})
-    noise_asd = {s: float(noise.get(s, signals.SENSORS[signals.kind(s)][1])) for s in sens}
+    noise_asd = opt.noise_levels(sens, noise)
+    washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
+    gamma_start = opt.number(gamma_start, "gamma_start", lo=0)
+    gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+    import cvxpy as cp
+    if solver not in cp.installed_solvers():
+        raise ModelError(f"solver = {solver!r}: not an installed cvxpy solver ({', '.join(cp.installed_solvers())})")
     W = weights_from(weights)
     A_rough = plants.units.to_si(plants.presets.ROUGHNESS_A if roughness is None else roughness, "m", "roughness")
     Vref = math.sqrt(lo * hi)

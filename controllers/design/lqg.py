@@ -41,6 +41,10 @@ def _weights(problem, sp, Q, R):
 
 
 def _check_effort(problem):
+    from .problem import DesignProblem
+    if not isinstance(problem, DesignProblem):
+        raise ModelError(f"problem = {type(problem).__name__}: expected a controllers.DesignProblem "
+                         "(DesignProblem(params, carbody, ..., speed=...))")
     p = problem.performance_scale
     bad = [a for a in problem.actuators if not np.isfinite(p[f"effort_{a}"][0])]
     if bad:
@@ -60,6 +64,8 @@ def lqr(problem, Q=None, R=None, *, method=None) -> Design:
     state, the rail ahead (Padé chain) included, which no vehicle measures.  The controller
     is u = −K x with inputs named ``x:<state>``."""
     _check_effort(problem)
+    if method not in (None, "slycot", "scipy"):
+        raise ModelError(f"method = {method!r}: expected None, 'slycot' or 'scipy' (the Riccati solver)")
     sp = scale(problem)
     Qs, Rs, Ns = _weights(problem, sp, Q, R)
     Ks, Xs, _ = ct.lqr(sp.A, sp.B2, Qs, Rs, Ns, method=method)
@@ -85,15 +91,23 @@ def kalman(problem, *, ltr=None, method=None):
     sp = scale(problem)
     W = sp.B1 @ sp.B1.T
     if ltr is not None:
-        if not (isinstance(ltr, (int, float)) and ltr > 0):
-            raise ModelError(f"ltr = {ltr!r}: expected the recovery gain q > 0")
+        if isinstance(ltr, bool) or not (isinstance(ltr, (int, float)) and 0 < ltr <= 1e6):
+            raise ModelError(f"ltr = {ltr!r}: expected the recovery gain q in (0, 1e6] (q² B2B2ᵀ is added to the "
+                             "scaled process noise, of order one; beyond 1e6 the Riccati equation is "
+                             "numerically singular)")
         W = W + float(ltr) ** 2 * sp.B2 @ sp.B2.T
     Vn = sp.D21 @ sp.D21.T
     Nn = sp.B1 @ sp.D21.T
     if np.abs(Nn).max() > 1e-12 * max(np.abs(W).max(), 1e-300):
         raise ModelError("the rail disturbance reaches a sensor directly (B1·D21ᵀ ≠ 0); the Kalman filter "
                          "here assumes uncorrelated process and measurement noise")
-    Ls, Ys, _ = ct.lqe(sp.A, np.eye(sp.A.shape[0]), sp.C2, W, Vn, method=method)
+    if method not in (None, "slycot", "scipy"):
+        raise ModelError(f"method = {method!r}: expected None, 'slycot' or 'scipy' (the Riccati solver)")
+    try:
+        Ls, Ys, _ = ct.lqe(sp.A, np.eye(sp.A.shape[0]), sp.C2, W, Vn, method=method)
+    except Exception as exc:     # slycot raises its own arithmetic errors, often with no message
+        raise ModelError(f"Kalman filter: the filter Riccati equation failed ({type(exc).__name__}: {exc}); "
+                         "check the sensor noise levels and ltr") from None
     return np.asarray(Ls), np.asarray(Ys), sp, (W, Vn, Nn)
 
 

@@ -37,6 +37,7 @@ from plants.statespace import rail_chain
 from plants.units import speed_to_si, to_si
 
 from . import signals
+from .options import names, noise_levels, number
 from .weights import weights_from
 
 #: ISO 2631-1 W_d (Annex A) without its 100 Hz band limit: f1 = 0.4 Hz, f3 = f4 = 2 Hz, Q4 = 0.63
@@ -115,13 +116,13 @@ class DesignProblem:
         if not self.speed > 0:
             raise ModelError(f"speed = {speed!r}: must be > 0 (m/s)")
         cb = self.config["carbody"]
-        self.actuators = tuple(signals.default_actuators(cb) if actuators is None else actuators)
+        self.actuators = tuple(signals.default_actuators(cb) if actuators is None else names(actuators, "actuators"))
         for a in self.actuators:
             if a not in self.model.actuators:
                 raise SignalError(f"actuator {a!r}: this vehicle's actuators are {list(self.model.actuators)}")
         if not self.actuators or len(set(self.actuators)) != len(self.actuators):
             raise SignalError(f"actuators = {self.actuators!r}: expected distinct names, at least one")
-        self.sensors = tuple(signals.default_sensors(cb) if sensors is None else sensors)
+        self.sensors = tuple(signals.default_sensors(cb) if sensors is None else names(sensors, "sensors"))
         for s in self.sensors:
             signals.kind(s)
             if s not in self.model.outputs:
@@ -129,26 +130,13 @@ class DesignProblem:
                                   f"sensors are {list(signals.default_sensors(cb))}")
         if not self.sensors or len(set(self.sensors)) != len(self.sensors):
             raise SignalError(f"sensors = {self.sensors!r}: expected distinct names, at least one")
-        noise = dict(noise or {})
-        unknown = sorted(set(noise) - set(self.sensors))
-        if unknown:
-            raise SignalError(f"noise: {unknown[0]!r} is not one of the problem's sensors {list(self.sensors)}")
-        self.noise_asd = {}
-        for s in self.sensors:
-            unit, default, _ = signals.SENSORS[signals.kind(s)]
-            v = to_si(noise.get(s, default), f"{unit}/Hz**0.5", f"noise.{s}")
-            if not v > 0:
-                raise ModelError(f"noise.{s} = {v!r}: must be > 0 (a noiseless sensor makes the "
-                                 "estimation problem singular)")
-            self.noise_asd[s] = v
+        self.noise_asd = noise_levels(self.sensors, noise)
         self.weights = weights_from(weights)
         self.actuator_lag = actuator_lag
         self.roughness = to_si(plants.presets.ROUGHNESS_A if roughness is None else roughness, "m", "roughness")
         if not self.roughness > 0:
             raise ModelError(f"roughness = {roughness!r}: must be > 0 (m)")
-        self.delay_bandwidth_hz = float(delay_bandwidth_hz)
-        if not (self.delay_bandwidth_hz > 0 and math.isfinite(self.delay_bandwidth_hz)):
-            raise ModelError(f"delay_bandwidth_hz = {delay_bandwidth_hz!r}: must be finite and > 0")
+        self.delay_bandwidth_hz = number(delay_bandwidth_hz, "delay_bandwidth_hz", unit="Hz", lo=0)
         self._build()
 
     # -- description -------------------------------------------------------------------

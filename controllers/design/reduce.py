@@ -18,6 +18,7 @@ from plants import ModelError
 
 from .check import achieved, balanced
 from .norms import closed_loop, h2_lyapunov
+from . import options as opt
 from .result import Design
 from .scaling import scale
 
@@ -32,8 +33,10 @@ def _cost(problem, Ak, Bk, Ck, Dk):
 def reduce_order(design: Design, *, tol: float = 0.01, step: int = 2) -> Design:
     """The lowest-order truncation of ``design.controller`` meeting the H2 tolerance (see
     module docstring); ``design`` itself if no lower order does."""
-    if not (0 < tol < 1):
-        raise ModelError(f"tol = {tol!r}: expected a relative H2 cost increase in (0, 1)")
+    if not isinstance(design, Design):
+        raise ModelError(f"reduce_order: expected a Design (from lqg, h2, hinf, ...), got {type(design).__name__}")
+    tol = opt.number(tol, "tol", lo=0, hi=1)
+    step = opt.whole(step, "step")
     problem, K = design.problem, design.controller
     if problem is None or K.nstates < 4:
         return design

@@ -151,10 +151,26 @@ def test_bad_design_input_is_named(baseline, lmo100):
         lqr(lmo100, Q=np.eye(3))
     with pytest.raises(ModelError, match=r"R must be symmetric positive definite"):
         lqr(lmo100, Q=np.zeros((16, 16)), R=-np.eye(1))
-    with pytest.raises(ModelError, match=r"loop_shaping: crossover_hz = -1: expected a finite frequency > 0"):
+    with pytest.raises(ModelError, match=r"loop_shaping: crossover_hz = -1: expected a finite number in \(0, inf\) Hz"):
         loop_shaping(lmo100, crossover_hz=-1)
     with pytest.raises(ModelError, match=r"sensor 'omega_x': not a bogie measurement"):
         loop_shaping(lmo100, sensor="omega_x")
+    with pytest.raises(ModelError, match=r"sensor = 'dphi_rel1': give the sensor kind without a truck suffix"):
+        loop_shaping(lmo100, sensor="dphi_rel1")          # was silently taken as 'dphi_rel'
+    with pytest.raises(ModelError, match=r"sensor 'dphi_rel' is not among the problem's sensors \['a_c'\]"):
+        loop_shaping(DesignProblem(baseline, "lmo", sensors=["a_c"]))
+    with pytest.raises(ModelError, match=r"sensors = 'dphi_rel': expected a list of names"):
+        DesignProblem(baseline, "lmo", sensors="dphi_rel")
+    with pytest.raises(ModelError, match=r"gamma_tol = 0: expected a finite number in \(0, 1\)"):
+        hinf(lmo100, gamma_tol=0)
+    with pytest.raises(ModelError, match=r"ltr = 1e\+30: expected the recovery gain q in \(0, 1e6\]"):
+        lqg(lmo100, ltr=1e30)
+    with pytest.raises(ModelError, match=r"problem = NoneType: expected a controllers.DesignProblem"):
+        h2(None)
+    with pytest.raises(ModelError, match=r"reduce_order: expected a Design"):
+        reduce_order(loop_shaping(lmo100).controller)
+    with pytest.raises(ModelError, match=r"time_limit_s = -1: expected a finite number in \(0, 86400\] s"):
+        h2(lmo100, time_limit_s=-1)
 
 
 def test_h2_equals_lqg_with_accelerometers_feeding_through(baseline):

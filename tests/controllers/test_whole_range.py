@@ -92,3 +92,38 @@ def test_scheduled_curving_is_the_passive_one(baseline, sched_lmo):
         a = workbench.steady_curving(fam, [v]).yR[""]
         b = workbench.steady_curving(closed_model(fam, sched_lmo.controller, v), [v]).yR[""]
         assert np.allclose(a, b, rtol=1e-9)
+
+
+def test_whole_range_options_are_checked_before_any_synthesis(baseline):
+    """Each bad option is one error naming it (they used to run the full search, or fail
+    late with an unrelated message)."""
+    bad = [(dict(zeta_min=1.5), r"zeta_min = 1.5: expected a finite number in \(0, 1\)"),
+           (dict(lead="no"), r"lead = 'no': expected True or False"),
+           (dict(rolloff_hz=-1), r"rolloff_hz = -1: expected a finite number in \(0, inf\) Hz"),
+           (dict(speed_range=("600 ft/s", "20 ft/s")), r"speed_range = .*: expected 0 < low < high"),
+           (dict(design_speeds="100 mph"), r"design_speeds = '100 mph': expected a non-empty list"),
+           (dict(sensors=["dphi_rel1"]), r"sensor 'dphi_rel1': give the kind without a truck suffix"),
+           (dict(maxiter=0), r"maxiter = 0: expected a whole number ≥ 1")]
+    for kw, msg in bad:
+        with pytest.raises(ValueError, match=msg):
+            fixed_structured(baseline, "lmo", **kw)
+    bad = [(dict(noise={"dphi_rel": -1}), r"noise.dphi_rel = -1.0: must be finite and > 0"),
+           (dict(noise={"foo": 1}), r"noise: 'foo' is not one of the problem's sensors"),
+           (dict(sensors=["omega_c"]), r"'omega_c' \(carbody yaw-rate gyro\) is not taken"),
+           (dict(sensors=["dphi_rel", "dphi_rel"]), r"expected distinct names"),
+           (dict(washout_hz=-1), r"washout_hz = -1: expected a finite number in \(0, 1\) Hz"),
+           (dict(speed_range=(1, 2, 3)), r"speed_range = \(1, 2, 3\): expected \(low, high\)"),
+           (dict(solver="FOO"), r"solver = 'FOO': not an installed cvxpy solver")]
+    for kw, msg in bad:
+        with pytest.raises(ValueError, match=msg):
+            scheduled(baseline, "lmo", **kw)
+
+
+def test_scheduled_scoring_checks_its_arguments(baseline, sched_lmo):
+    fam = dict(params=baseline, carbody="lmo")
+    with pytest.raises(ValueError, match=r"speed_range = .*: expected \(low, high\) with low < high"):
+        workbench.score(fam, sched_lmo, speeds=["100 mph"], speed_range=("600 ft/s", "10 ft/s"))
+    with pytest.raises(ValueError, match=r"speed_range = .*: expected \(low, high\)"):
+        workbench.score(fam, sched_lmo, speeds=["100 mph"], speed_range=(1, 2, 3))
+    with pytest.raises(ValueError, match=r"family already holds a controller; pass it once"):
+        workbench.score(dict(fam, controller=sched_lmo), sched_lmo, speeds=["100 mph"])

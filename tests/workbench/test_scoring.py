@@ -173,3 +173,16 @@ def test_stability_over_range_matches_a_dense_eigenvalue_grid(baseline):
         assert abs(c["speed_m_s"] - f) < 0.05
     assert [c["direction"] for c in st["crossings"]] == ["loses", "regains"]
     assert math.isclose(st["crossings"][0]["speed_ft_s"], 96.0, abs_tol=0.5)
+
+
+def test_controllers_reading_rail_relative_positions_are_refused(baseline):
+    """Absolute positions (from the rail) are not sensors: a controller reading one is not
+    scored as if a vehicle could carry it; nor is a full-state bound."""
+    from controllers.design import DesignProblem, lqr
+    K = ct.ss([], [], [], [[-1e5]], inputs=["y_c"], outputs=["F_bc"], name="k")
+    with pytest.raises(ValueError, match=r"controller input 'y_c': a position relative to the rail"):
+        score(dict(params=baseline, carbody="lmo"), K, speeds=["100 mph"])
+    with pytest.raises(ValueError, match=r"is a full-state bound"):
+        score(dict(params=baseline, carbody="lmo"), lqr(DesignProblem(baseline, "lmo")), speeds=["100 mph"])
+    with pytest.raises(ValueError, match=r"a TransferFunction has no signal names"):
+        controllers.as_controller(ct.tf([1], [1, 1]))
