@@ -35,6 +35,10 @@ class Comparison:
     unstable: list = field(default_factory=list)
 
     def sentence(self, i: int) -> str:
+        """One sentence on the ``i``-th speed (index into ``speeds_m_s``)."""
+        if isinstance(i, bool) or not isinstance(i, int) or not -len(self.speeds_m_s) <= i < len(self.speeds_m_s):
+            raise ValueError(f"sentence({i!r}): expected an index into the {len(self.speeds_m_s)} speeds "
+                             f"{[round(v / MPH, 3) for v in self.speeds_m_s]} mph")
         parts = []
         for key, (what, unit, _, lower) in METRICS.items():
             got = self.best[i].get(key)
@@ -44,8 +48,11 @@ class Comparison:
             word = "least" if key == "control_power_hp" else ("lowest" if lower else "largest")
             what_ = what.lstrip("|").rstrip("|") if key == "control_power_hp" else what
             parts.append(f"{word} {what_}: {', '.join(who)} ({_num(value)}{' ' + unit if unit else ''})")
+        head = f"At {self.speeds_m_s[i] / MPH:.3g} mph"
+        if not parts:
+            return f"{head}, no design is stable: {', '.join(self.unstable[i])}."
         tail = f" Unstable here: {', '.join(self.unstable[i])}." if self.unstable[i] else ""
-        return f"At {self.speeds_m_s[i] / MPH:.3g} mph, " + "; ".join(parts) + "." + tail
+        return f"{head}, " + "; ".join(parts) + "." + tail
 
     def to_dict(self) -> dict:
         return {"names": self.names, "speeds_m_s": self.speeds_m_s,
@@ -55,9 +62,19 @@ class Comparison:
 
 def compare(scorecards) -> Comparison:
     """Compare :class:`workbench.scoring.Scorecard` objects scored at the same speeds."""
+    from .scoring import Scorecard
+    if isinstance(scorecards, Scorecard) or not hasattr(scorecards, "__iter__"):
+        raise ValueError("compare: expected a list of scorecards (workbench.score(...) results)")
     cards = list(scorecards)
     if not cards:
         raise ValueError("compare: give at least one scorecard")
+    for c in cards:
+        if not isinstance(c, Scorecard):
+            raise ValueError(f"compare: {type(c).__name__} is not a scorecard; score it first with workbench.score")
+    names = [c.name for c in cards]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"compare: two scorecards are named {dup[0]!r}; name them apart (score(..., name=...))")
     speeds = [r["speed_m_s"] for r in cards[0].rows]
     for c in cards[1:]:
         if [r["speed_m_s"] for r in c.rows] != speeds:

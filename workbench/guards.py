@@ -33,6 +33,7 @@ LIMITS = {
     "response_points": 5_000_000,   # frequency responses: frequencies × speeds
     "parameter_values": 100_000,    # values along one swept parameter (maps, root loci)
     "map_points": 4_000_000,        # stability maps: values × speeds (or × values2)
+    "monte_carlo_points": 20_000_000,  # robustness: samples × speeds (each a closed-loop eigenproblem)
 }
 
 

@@ -24,6 +24,7 @@ from plants.params import field_units
 from plants.realization import system_matrix
 from plants.units import speeds_to_si, to_si
 
+from . import guards
 from .lpv import closed_model, with_controller
 from .scoring import damping_ratios
 from .stability import UNSTABLE_TOL
@@ -123,8 +124,9 @@ def robustness(family, controller=None, *, speeds, spread=None, n_samples=100_00
     V = speeds_to_si(speeds, "speeds")
     n_samples = _count(n_samples, "n_samples")
     chunk = _count(chunk, "chunk")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise ModelError(f"seed = {seed!r}: expected an integer")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ModelError(f"seed = {seed!r}: expected a whole number ≥ 0")
+    guards.check_size("robustness: samples × speeds", n_samples * len(V), "monte_carlo_points")
     fam, sched = with_controller(family, controller)
     nominal_params = fam["params"]
     ranges = _spread(DEFAULT_SPREAD if spread is None else spread, nominal_params)

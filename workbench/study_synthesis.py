@@ -109,8 +109,8 @@ def _parse_fixed(c, where, path, base_dir):
             except ParameterError as exc:
                 raise StudyError(f"{where}: {exc}") from None
     for key in ("tune_range", "schedule_range"):
-        if key in values and len(values[key]) != 2:
-            raise _err(where, f"{path}.{key}", "expected [low, high]")
+        if key in values and (len(values[key]) != 2 or not values[key][0] < values[key][1]):
+            raise _err(where, f"{path}.{key}", f"expected [low, high] with low < high, got {c[key]!r}")
     for key in ("noise", "weights"):
         if key in c:
             values[key] = c[key]

@@ -186,3 +186,19 @@ def test_controllers_reading_rail_relative_positions_are_refused(baseline):
         score(dict(params=baseline, carbody="lmo"), lqr(DesignProblem(baseline, "lmo")), speeds=["100 mph"])
     with pytest.raises(ValueError, match=r"a TransferFunction has no signal names"):
         controllers.as_controller(ct.tf([1], [1, 1]))
+
+
+def test_compare_refuses_what_it_cannot_rank(baseline):
+    from workbench import compare
+    fam = dict(params=baseline, carbody="lmo")
+    a = score(fam, speeds=["100 mph"], speed_range=(1, 50), margins=False)
+    with pytest.raises(ValueError, match=r"two scorecards are named"):
+        compare([a, a])
+    with pytest.raises(ValueError, match=r"expected a list of scorecards"):
+        compare(a)
+    with pytest.raises(ValueError, match=r"sentence\(5\): expected an index into the 1 speeds"):
+        compare([a]).sentence(5)
+    # every design unstable: the sentence says so instead of an empty list
+    b = score(fam, speeds=["300 mph"], speed_range=(1, 50), margins=False)
+    assert not b.rows[0]["stable"]
+    assert compare([b]).sentence(0).startswith("At 300 mph, no design is stable:")
