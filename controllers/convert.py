@@ -16,7 +16,7 @@ import control as ct
 import numpy as np
 
 from plants import ModelError
-from plants.control_law import gain_vector, GAIN_NAMES
+from plants.control_law import GAIN_NAMES, gain_vector
 
 #: relative-sensing gain pairs: (gain, its pair, actuator, sensor kind)
 _RELATIVE = (("D1", "D2", "T_bc", "dy_rel"), ("D3", "D4", "T_bc", "dv_rel"),

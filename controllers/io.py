@@ -2,8 +2,9 @@
 ``.npz``.  Contents: ``A``, ``B``, ``C``, ``D`` (empty A/B/C for a static law), ``inputs``
 and ``outputs`` (the plant's sensor and actuator names, in column/row order; u = K y, no
 hidden sign), ``carbody``, ``truck``, ``yaw_secondary``, ``speed_m_s`` (design speed or
-speeds), ``method``; a scheduled controller's vertex files add ``theta`` (1/V of the
-vertex, s/m) and ``schedule = "affine in 1/V"``."""
+speeds), ``method``; a thesis law's vehicle ``params_si`` (read into ``K.meta``); a
+scheduled controller's vertex files add ``theta`` (1/V of the vertex, s/m) and
+``schedule = "affine in 1/V"``."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -58,9 +59,16 @@ def save_controller(path, K: ct.StateSpace, *, method: str = "given", speed_m_s=
         mat = dict(data)
         mat["inputs"] = np.array(data["inputs"], dtype=object)
         mat["outputs"] = np.array(data["outputs"], dtype=object)
-        scipy.io.savemat(path, mat, oned_as="column")
+        scipy.io.savemat(path, mat, oned_as="column")        # a table (params_si) becomes a struct
     else:
-        np.savez(path, **{k: (np.array(v) if isinstance(v, (list, str)) else v) for k, v in data.items()})
+        flat = {}
+        for k, v in data.items():
+            if isinstance(v, dict):                          # npz holds no tables: names and values
+                flat[f"{k}__names"] = np.array(list(v), dtype=str)
+                flat[f"{k}__values"] = np.array(list(v.values()), dtype=float)
+            else:
+                flat[k] = np.array(v) if isinstance(v, (list, str)) else v
+        np.savez(path, **flat)
     return path
 
 
@@ -147,6 +155,15 @@ def load_controller(path) -> ct.StateSpace:
     name = _text(raw["name"]) if "name" in raw else path.stem.replace(".", "_").replace("-", "_")
     K = ct.ss(A, B, C, D, inputs=ins, outputs=outs, name=name.replace(".", "_") or "controller")
     K.meta = {k: _text(raw[k]) for k in _META if k in raw}
+    if "params_si" in raw:                 # a .mat struct
+        st = raw["params_si"]
+        try:
+            K.meta["params_si"] = {f: float(np.asarray(st[f]).ravel()[0].ravel()[0]) for f in st.dtype.names}
+        except (TypeError, ValueError, IndexError):
+            raise ModelError(f"{path}: 'params_si' is not a table of numbers") from None
+    elif "params_si__names" in raw:        # .npz: names and values
+        K.meta["params_si"] = dict(zip((str(x) for x in raw["params_si__names"]),
+                                       (float(x) for x in raw["params_si__values"])))
     for key in ("speed_m_s", "theta"):
         if key in raw:
             try:

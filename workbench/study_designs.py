@@ -21,7 +21,7 @@ CONTROLLER_KEYS = {
 }
 for _kind in synthesis.METHOD_KEYS:                       # designed controllers
     CONTROLLER_KEYS[_kind] = (synthesis.own_keys(_kind), ("file",) if _kind == "file" else ())
-COMMON_KEYS = ("type", "trucks", "vehicle", "name")
+COMMON_KEYS = ("type", "trucks", "carbodies", "vehicle", "name")
 MODEL_KEYS = ("carbody", "truck", "yaw_secondary", "vehicle", "name")
 
 
@@ -55,6 +55,14 @@ def _controller(c, where, path, base_dir=None):
     for k, t in enumerate(trucks):
         if t not in plants.TRUCKS:
             raise _err(where, f"{path}.trucks[{k}]", f"unknown truck {t!r}; expected one of {list(plants.TRUCKS)}")
+    carbodies = c.get("carbodies", list(plants.CARBODIES))
+    if not isinstance(carbodies, list) or not carbodies:
+        raise _err(where, f"{path}.carbodies", f"expected a non-empty list of carbody names from "
+                   f"{list(plants.CARBODIES)}, got {carbodies!r}")
+    for k, t in enumerate(carbodies):
+        if t not in plants.CARBODIES:
+            raise _err(where, f"{path}.carbodies[{k}]",
+                       f"unknown carbody {t!r}; expected one of {list(plants.CARBODIES)}")
     values = {}
     if kind in synthesis.METHOD_KEYS:
         return kind, trucks, synthesis.parse(kind, c, where, path, base_dir)
@@ -126,7 +134,7 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
         truck = m.get("truck", "rc")
         for j, (c, (kind, trucks, values)) in enumerate(zip(ctrls, specs)):
             cpath = f"controllers[{j}]"
-            if truck not in trucks:
+            if truck not in trucks or m.get("carbody", "lmo") not in c.get("carbodies", list(plants.CARBODIES)):
                 continue
             p = _vehicle(c["vehicle"], where, f"{cpath}.vehicle", mp) if "vehicle" in c else mp
             synth, bound = None, False
@@ -156,7 +164,7 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
             designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,
                                   synth, bound))
     if not designs:
-        used = sorted({m.get("truck", "rc") for m in models})
-        raise StudyError(f"{where}: controllers: the study has no designs: no controller's 'trucks' "
-                         f"includes a model's truck (the models use {used})")
+        used = sorted({(m.get("truck", "rc"), m.get("carbody", "lmo")) for m in models})
+        raise StudyError(f"{where}: controllers: the study has no designs: no controller's 'trucks' and "
+                         f"'carbodies' include a model's (the models use truck, carbody {used})")
     return designs

@@ -23,9 +23,9 @@ from scipy.optimize import brentq
 from plants import ModelError
 from plants.loops import return_ratio, siso_margins
 
-from .result import Design
 from . import options as opt
 from . import signals
+from .result import Design
 
 GM_DB, PM_DEG = 6.0, 45.0
 

@@ -33,16 +33,16 @@ from scipy.optimize import minimize
 import plants
 from plants import ModelError
 from plants.feedback import close
-from plants.lti import Response
 from plants.loops import multiloop_alpha, return_ratio, siso_margins
+from plants.lti import Response
 from plants.realization import system_matrix
 from plants.units import speed_to_si
 
+from . import options as opt
+from . import signals
 from .check import achieved
 from .problem import DesignProblem
 from .result import Design
-from . import options as opt
-from . import signals
 
 KINDS = ("dphi_rel", "domega_rel", "dy_rel", "dv_rel", "omega_b")
 

@@ -22,12 +22,11 @@ import control as ct
 import numpy as np
 
 from plants import ModelError
-
 from plants.lti import Response
 
+from . import options as opt
 from .check import achieved, balanced
 from .lqg import _check_effort
-from . import options as opt
 from .norms import closed_loop
 from .result import Design
 from .scaling import scale

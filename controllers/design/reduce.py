@@ -16,9 +16,9 @@ from slycot import ab09md
 
 from plants import ModelError
 
+from . import options as opt
 from .check import achieved, balanced
 from .norms import closed_loop, h2_lyapunov
-from . import options as opt
 from .result import Design
 from .scaling import scale
 

@@ -232,7 +232,21 @@ def test_ctrl_c_and_warnings_are_one_line(capsys, monkeypatch, tmp_path):
     assert err.startswith(f"railwb: warning: {p}: vehicle: K_b = 1e+12 N*m is outside rail practice")
 
 
+#: Example studies whose loading synthesises whole-range designs (minutes): loaded by the
+#: slow test below; their committed report is checked by tests/cli/test_designs_report.py.
+SLOW_EXAMPLES = ("design_study.toml",)
+
+
 def test_example_studies_parse():
     for path in EXAMPLES.glob("*.toml"):
+        if path.name in SLOW_EXAMPLES:
+            continue
         study = load_study(path)
         assert study.designs
+
+
+@pytest.mark.slow
+def test_slow_example_studies_parse():
+    for name in SLOW_EXAMPLES:
+        study = load_study(EXAMPLES / name)
+        assert {d.synthesis.method for d in study.designs if d.synthesis is not None} >= {"fixed", "scheduled"}

@@ -29,8 +29,12 @@ def files():
 
 
 def _family(name, K):
+    """The vehicle a saved controller belongs to: a thesis law carries its own vehicle
+    (``params_si``: the passive asymmetric law changes B_b), the designs the baseline's."""
     carbody, truck = K.meta["carbody"], K.meta["truck"]
-    p = plants.thesis_example_vehicle() if "asymmetric" in name else plants.thesis_baseline()
+    p = plants.thesis_baseline()
+    if "params_si" in K.meta:
+        p = p.replace(**K.meta["params_si"])
     return dict(params=p, carbody=carbody, truck=truck)
 
 

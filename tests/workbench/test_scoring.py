@@ -202,3 +202,16 @@ def test_compare_refuses_what_it_cannot_rank(baseline):
     b = score(fam, speeds=["300 mph"], speed_range=(1, 50), margins=False)
     assert not b.rows[0]["stable"]
     assert compare([b]).sentence(0).startswith("At 300 mph, no design is stable:")
+
+
+@pytest.mark.parametrize("ext", [".mat", ".npz"])
+def test_thesis_law_file_carries_its_vehicle(tmp_path, baseline, ext):
+    """params_si (a table) survives both formats (npz holds it as names + values), so the
+    law is scored on its own vehicle from the file alone."""
+    from controllers import gains_controller, relative_steering
+    K = gains_controller(relative_steering(baseline, (1, 1, 0)), "lmo", name="law")
+    p = baseline.replace(B_b=1.5e5)
+    params = {k: v for k, v in p.to_dict().items() if v is not None}
+    K2 = load_controller(save_controller(tmp_path / f"law{ext}", K, params_si=params))
+    assert K2.meta["params_si"] == pytest.approx(params, rel=0, abs=0)
+    assert baseline.replace(**K2.meta["params_si"]) == p

@@ -49,9 +49,12 @@ def _first_loss(r):
     return loss[0] if loss else None
 
 
-def _bold(values, pick):
-    ok = [v for v in values if v is not None and math.isfinite(v)]
-    return pick(ok) if ok else None
+def _bold(values, pick, allow_inf=False):
+    """The best value to bold, or None (nothing to rank, or every value the same)."""
+    ok = [v for v in values if v is not None and (math.isfinite(v) or (allow_inf and v == math.inf))]
+    if not ok or (len(ok) > 1 and len({_txt(v) for v in ok}) == 1):
+        return None
+    return pick(ok)
 
 
 def _vehicle(r):
@@ -62,9 +65,9 @@ def _vehicle(r):
 def comparison_md(results, study) -> list:
     md = ["## Comparison of designs", "",
           "Per speed and per vehicle, every design scored the same way (closed loop with exact delays). Best "
-          "value per column in **bold** (lowest, or highest for margins; unstable designs excluded). V_c: the "
-          "first loss of stability in the study's speed range. Ride columns: the worst carbody location (RPB: "
-          "front, centre or rear). RMS TE and curving: the worst truck (curving: |y_b·R|). Margins: the "
+          "value per column in **bold** (lowest, or highest for margins; unstable designs excluded; none where "
+          "every design has the same value). V_c: the first loss of stability in the study's speed range. "
+          "Ride columns: the worst carbody location (RPB: front, centre or rear). RMS TE and curving: the worst truck (curving: |y_b·R|). Margins: the "
           "worst loop over the actuators ('inf': no crossing on that side).", ""]
     groups = {}
     for r in results:
@@ -91,7 +94,9 @@ def _speed_tables(results, i) -> list:
     rows = []
     for r, s in zip(results, rows_i):
         first = _first_loss(r)
-        row = [r["name"], "yes" if s["stable"] else "**no**", fmt(first) if first else "none"]
+        vc = ("none" if not first else
+              f"unstable from {fmt(first)} (the low end)" if not r["critical"]["stable_at_start"] else fmt(first))
+        row = [r["name"], "yes" if s["stable"] else "**no**", vc]
         for _, key, _ in LOWER:
             if not s["stable"]:
                 row.append("—")
@@ -106,14 +111,15 @@ def _speed_tables(results, i) -> list:
     md.append("")
     fed = [(r, s) for r, s in zip(results, rows_i) if s["stable"] and s["margins"]]
     if fed:
-        best_h = {h: _bold([f(s) for _, s in fed], max) for h, f, _ in HIGHER}
+        best_h = {h: _bold([f(s) for _, s in fed], max, allow_inf=True) for h, f, _ in HIGHER}
         mrows = []
         for r, s in fed:
             row = [r["name"]]
             for h, f, _ in HIGHER:
                 val = f(s)
                 txt = "inf" if val is not None and math.isinf(val) else fmt(val, 3)
-                row.append(f"**{txt}**" if val is not None and txt == _txt(best_h[h]) else txt)
+                row.append(f"**{txt}**" if val is not None and best_h[h] is not None and txt == _txt(best_h[h])
+                           else txt)
             mrows.append(row)
         md.append(table(["design (feedback)"] + [h for h, _, _ in HIGHER], mrows))
         md.append("")

@@ -21,15 +21,21 @@ THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
 WHOLE_RANGE = ("fixed", "scheduled")
 
 
+def _fmt_inf(x):
+    """A margin: ∞ where no crossing exists (the loop never reaches −1 that way)."""
+    return "∞" if x == math.inf else fmt(x, 3)
+
+
 def _db(g):
     return math.inf if g is None else 20 * math.log10(g)
 
 
 def _least_damping(design, lo, hi):
+    from plants.realization import system_matrix
+
+    from ..family import as_model
     from ..scheduling import system_matrices
     from ..scoring import damping_ratios
-    from ..family import as_model
-    from plants.realization import system_matrix
     V = np.linspace(lo, hi, 600)
     held = design.family.get("controller")
     inner = getattr(held, "controller", held)
@@ -62,6 +68,11 @@ def targets_md(results, study, cert_items=None) -> list:
             ok = c.certified or (own is not None and own["certified"])
             how = ("vertex LMIs, re-checked" if c.certified else
                    "the synthesis's Lyapunov matrix, re-checked" if ok else "; ".join(c.reasons)[:300])
+            if not ok and own is not None:
+                m = min(own["margins"].values())
+                how += (f"; the synthesis's own Lyapunov matrix holds with margin {fmt(m, 3)}, below the "
+                        f"threshold {own['threshold']:.0e}" if m > 0 else
+                        f"; the synthesis's own Lyapunov matrix fails on the vehicle model (margin {fmt(m, 3)})")
             add(f"certified stable {fmt(study.certify_range[0] / FT)}–{fmt(study.certify_range[1] / FT)} ft/s", ok, how)
         st = r["stability"]
         lo, hi = r["critical"]["speed_range_m_s"]
@@ -82,7 +93,7 @@ def targets_md(results, study, cert_items=None) -> list:
             pm = min(abs(m["phase_margin_deg"]) if m["phase_margin_deg"] is not None else math.inf
                      for m in s["margins"].values())
             add(f"{mph}: GM ≥ 6 dB both sides, |PM| ≥ 45° at each actuator", gu >= 6 and gl >= 6 and pm >= 45,
-                f"worst GM +{fmt(gu, 3)} / −{fmt(gl, 3)} dB, worst |PM| {fmt(pm, 3)}°")
+                f"worst GM +{_fmt_inf(gu)} / −{_fmt_inf(gl)} dB, worst |PM| {_fmt_inf(pm)}°")
             ml = (s.get("multiloop") or {}).get("disk_alpha")
             add(f"{mph}: multi-loop disk margin ≥ 0.5", ml is not None and ml >= 0.5, f"α = {fmt(ml, 3)}")
             add(f"{mph}: control power ≤ 1 hp", s["control_power_hp"] <= 1.0, f"{fmt(s['control_power_hp'])} hp")
