@@ -214,7 +214,7 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
         where = f"V = {_speed(U[j, 0], lo, hi):.6g} m/s" + "".join(
             f", {n} = {box[n][0] + U[j, 1 + i] * (box[n][1] - box[n][0]):.6g}" for i, n in enumerate(names))
         what = ("affine in θ = 1/V" if not k else f"multi-affine in (θ = 1/V, {', '.join(names)})")
-        why = _why_not_affine(fam, sched)
+        why = _why_not_affine(fam, sched, (lo, hi))
         raise ModelError(f"the closed loop is not {what}: relative deviation {err.max():.3g} > {AFFINE_TOL:.0e} "
                          f"at {where}{why}; no vertex certificate applies")
 
@@ -268,10 +268,14 @@ def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labe
     return form, sol, margins, reasons, attempts
 
 
-def _why_not_affine(fam, sched) -> str:
+def _why_not_affine(fam, sched, rng=None) -> str:
     """The likely cause of a non-affine closed loop, for the error message."""
     if sched is None:
         return " (unexpected for a fixed controller: check the model's speed dependence)"
+    s_lo, s_hi = sched.speed_range_m_s
+    if rng is not None and (rng[0] < s_lo * (1 - 1e-12) or rng[1] > s_hi * (1 + 1e-12)):
+        return (f" — the range reaches outside the schedule ({s_lo:.6g}–{s_hi:.6g} m/s), where the controller is "
+                "held at its nearest vertex; certify within the schedule")
     model = closed_model(fam)
     acc = [y for y in sched.input_labels if y in model.outputs and np.any(model.outputs[y].a_row)]
     if acc:

@@ -32,6 +32,29 @@ def _design_lines(d) -> list:
     return lines
 
 
+def _certificates(d, study, lines) -> dict:
+    """A whole-range design's certificates over the study's ``certify_range``: the vertex
+    LMIs (:func:`workbench.certify`, re-checked in numpy and on a dense grid) and, for a
+    scheduled design, the synthesis's own Lyapunov matrix re-checked on the vehicle model."""
+    from plants import ModelError
+
+    from .certify import certify
+    from .scheduling import synthesis_certificate
+    out = {}
+    try:
+        c = certify(d.family, speed_range=study.certify_range)
+        lines.append(f"  certificate: {c.text()}")
+        out["vertex_lmi"] = c.to_dict()
+    except ModelError as exc:          # e.g. a schedule narrower than certify_range: not affine there
+        lines.append(f"  certificate: not attempted over certify_range: {exc}")
+        out["vertex_lmi"] = {"certified": False, "reason": str(exc)}
+    if d.synthesis.method == "scheduled":
+        own = synthesis_certificate(d.family, d.synthesis)
+        lines.append(f"  synthesis certificate: {own['text']}")
+        out["synthesis"] = own
+    return out
+
+
 def cmd_design(args):
     from .cli import _designs, _emit, _study
     from .report.saved import controller_files
@@ -44,6 +67,8 @@ def cmd_design(args):
     for d in chosen:
         data.append({"design": d.name, **d.synthesis.to_dict()})
         lines += _design_lines(d)
+        if d.synthesis.method in ("fixed", "scheduled"):
+            data[-1]["certificates"] = _certificates(d, study, lines)
     if args.output:
         out = Path(args.output)
         try:

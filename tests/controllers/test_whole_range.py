@@ -127,3 +127,10 @@ def test_scheduled_scoring_checks_its_arguments(baseline, sched_lmo):
         workbench.score(fam, sched_lmo, speeds=["100 mph"], speed_range=(1, 2, 3))
     with pytest.raises(ValueError, match=r"family already holds a controller; pass it once"):
         workbench.score(dict(fam, controller=sched_lmo), sched_lmo, speeds=["100 mph"])
+
+
+def test_certifying_beyond_the_schedule_says_why_not(baseline, sched_lmo):
+    """Outside its schedule the controller is held at the nearest vertex, so A(θ) is not
+    affine there: no vertex certificate, and the message names the cause."""
+    with pytest.raises(ValueError, match=r"the range reaches outside the schedule \(6.096–182.88 m/s\)"):
+        workbench.certify(dict(params=baseline, carbody="lmo"), sched_lmo, speed_range=("10 ft/s", "600 ft/s"))
