@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import control as ct
 import numpy as np
@@ -136,7 +137,9 @@ def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", co
             obj = cp.Maximize(eps)
     prob = cp.Problem(obj, cons)
     try:
-        prob.solve(solver=solver)
+        with warnings.catch_warnings():   # 'may be inaccurate': the status says so, and callers accept
+            warnings.simplefilter("ignore", UserWarning)    # only 'optimal' with a numpy re-check
+            prob.solve(solver=solver)
     except cp.error.SolverError as exc:
         raise ModelError(f"scheduled synthesis: {solver} failed ({exc})") from None
     if prob.status not in ("optimal", "optimal_inaccurate"):
