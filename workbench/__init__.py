@@ -10,7 +10,13 @@ from .curving import SteadyCurving, closed_form_lmo, steady_curving
 from .effort import ActuatorEffort, actuator_rms
 from .family import as_model
 from .maps import StabilityMap, stability_map
-from .margins import LoopMargins, MultiLoopDiskMargin, broken_loop, loop_margins, multiloop_disk_margin
+from .margins import (
+    LoopMargins,
+    MultiLoopDiskMargin,
+    broken_loop,
+    loop_margins,
+    multiloop_disk_margin,
+)
 from .modes import Mode, modes
 from .power import ControlPower, control_power
 from .ride import AccelerationPSD, RideIndices, acceleration_psd, rail_psd, ride_indices

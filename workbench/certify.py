@@ -24,8 +24,17 @@ from plants import ModelError
 from plants.units import FT
 
 from . import lyapunov as lmi
-from .lpv import (balancing, closed_loop_matrices, closed_model, multiaffine_error, parameter_values,
-                  scaled, speed_interval, state_names, with_controller)
+from .lpv import (
+    balancing,
+    closed_loop_matrices,
+    closed_model,
+    multiaffine_error,
+    parameter_values,
+    scaled,
+    speed_interval,
+    state_names,
+    with_controller,
+)
 from .scoring import damping_ratios
 
 #: Relative margin every re-check must exceed.  Forming AᵀP + PA in float64 errs by at most

@@ -6,7 +6,6 @@ shows the traceback.  Ctrl-C and SIGTERM end with one line and status 130 / 143.
 """
 from __future__ import annotations
 
-import json
 import sys
 import traceback
 
@@ -16,34 +15,10 @@ from plants.units import MPH
 
 from . import cli_support as cs
 from . import guards
-
-
-def _study(args):
-    from .study import load_study
-    return load_study(args.study)
-
-
-def _designs(study, which):
-    if which is None:
-        return study.designs
-    out = []
-    for w in which:
-        if w.isdigit() and int(w) < len(study.designs):
-            out.append(study.designs[int(w)])
-        else:
-            hits = [d for d in study.designs if d.name == w]
-            if not hits:
-                raise ValueError(f"--design {w!r}: expected an index 0–{len(study.designs) - 1} or one of "
-                                 f"{[d.name for d in study.designs]}")
-            out += hits
-    return out
-
-
-def _emit(args, data, text):
-    if args.json:
-        print(json.dumps(data, indent=1, sort_keys=True, default=float))
-    else:
-        print(text)
+from .cli_support import designs as _designs
+from .cli_support import emit as _emit
+from .cli_support import study_of as _study
+from .stability import stability_status
 
 
 def cmd_report(args):
@@ -67,7 +42,7 @@ def cmd_stability(args):
     for d in _designs(study, args.design):
         model = as_model(d.family)
         crit = critical_speeds(model, study.speed_range)
-        stable, status = guards.stability_status(model, study.speeds)
+        stable, status = stability_status(model, study.speeds)
         rows = [{"speed_m_s": v, "stable": bool(ok), "status": st, "least_damped": modes(model, v)[0].to_dict()}
                 for v, ok, st in zip(study.speeds, stable, status)]
         data.append({"design": d.name, "critical_speeds": crit.to_dict(), "speeds": rows})
@@ -87,6 +62,7 @@ def cmd_stability(args):
 
 def cmd_asd(args):
     from plants import ModelError
+
     from .family import as_model
     from .response import output_rows
     from .ride import acceleration_psd, ride_indices
@@ -132,6 +108,7 @@ def _param_unit(param, option="--param"):
     """SI unit of a sweep parameter, for the text output (unknown parameter: error)."""
     from plants.control_law import GAIN_UNITS
     from plants.params import field_names, field_units
+
     from .sweep import EPS
     if param in field_names():
         return field_units()[param] or "(dimensionless)"
@@ -212,6 +189,7 @@ def cmd_margins(args):
 
 def cmd_presets(args):
     import plants
+
     from .study import DEFAULT_STUDY
     vehicles = {name: fn().to_dict() for name, fn in plants.PRESETS.items()}
     data = {"vehicles": vehicles, "studies": {"default": DEFAULT_STUDY["study"]["title"]}}

@@ -56,7 +56,9 @@ def _certificates(d, study, lines) -> dict:
 
 
 def cmd_design(args):
-    from .cli import _designs, _emit, _study
+    from .cli_support import designs as _designs
+    from .cli_support import emit as _emit
+    from .cli_support import study_of as _study
     from .report.saved import controller_files
     study = _study(args)
     chosen = [d for d in _designs(study, args.design) if d.synthesis is not None]
@@ -85,7 +87,9 @@ def cmd_design(args):
 
 
 def cmd_compare(args):
-    from .cli import _designs, _emit, _study
+    from .cli_support import designs as _designs
+    from .cli_support import emit as _emit
+    from .cli_support import study_of as _study
     from .report.comparison import comparison_md
     from .report.render import analyze
     study = _study(args)

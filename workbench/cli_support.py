@@ -5,6 +5,7 @@ temporary directory."""
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import signal
 import sys
@@ -121,3 +122,34 @@ def grid(text: str, option: str, *, positive: bool = False) -> np.ndarray:
         raise ValueError(f"{option} {text!r}: speeds must be > 0 m/s")
     guards.check_size(f"{option} {text!r}", int(n), "parameter_values")
     return np.linspace(lo, hi, int(n))
+
+
+def study_of(args):
+    """The study named on the command line (the embedded default without one)."""
+    from .study import load_study
+    return load_study(args.study)
+
+
+def designs(study, which):
+    """The designs chosen by ``--design`` (indices or names), all without it."""
+    if which is None:
+        return study.designs
+    out = []
+    for w in which:
+        if w.isdigit() and int(w) < len(study.designs):
+            out.append(study.designs[int(w)])
+        else:
+            hits = [d for d in study.designs if d.name == w]
+            if not hits:
+                raise ValueError(f"--design {w!r}: expected an index 0–{len(study.designs) - 1} or one of "
+                                 f"{[d.name for d in study.designs]}")
+            out += hits
+    return out
+
+
+def emit(args, data, text):
+    """``--json``: the data; otherwise the text."""
+    if args.json:
+        print(json.dumps(data, indent=1, sort_keys=True, default=float))
+    else:
+        print(text)

@@ -175,28 +175,6 @@ def count(value, name: str, *, minimum: int = 1, maximum: int | None = None) -> 
     return int(value)
 
 
-def stability_status(model, speeds_m_s) -> tuple[np.ndarray, list]:
-    """Per speed: ``stable`` (max Re λ <= :data:`UNSTABLE_TOL`) and a status text,
-    ``"stable"`` or ``"unstable (ζ = -0.0123 at 0.934 Hz)"`` from the least-damped mode.
-
-    The one rule of every stationary-response analysis (ride, tracking, control power):
-    at an unstable speed the response to the rail grows without bound, so no number is
-    computed there and its status says why.
-    """
-    from .modes import modes
-    from .stability import spectral_abscissa
-    V = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    stable = spectral_abscissa(model, V) <= UNSTABLE_TOL
-    status = []
-    for v, ok in zip(V, stable):
-        if ok:
-            status.append("stable")
-        else:
-            m = modes(model, v)[0]
-            status.append(f"unstable (ζ = {m.damping_ratio:.3g} at {m.frequency_hz:.3g} Hz)")
-    return stable, status
-
-
 def nan_to_none(values) -> list:
     """``values.tolist()`` with NaN as ``None`` (JSON ``null``: no number computed there)."""
     a = np.asarray(values, dtype=float)

@@ -12,8 +12,13 @@ import control as ct
 import numpy as np
 
 from plants import ModelError
-from plants.loops import (LoopMargins, freqresp, multiloop_alpha, siso_margins,  # noqa: F401
-                          siso_response)
+from plants.loops import (  # noqa: F401
+    LoopMargins,
+    freqresp,
+    multiloop_alpha,
+    siso_margins,
+    siso_response,
+)
 from plants.realization import first_order, system_matrix
 from plants.units import speed_to_si
 

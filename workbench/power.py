@@ -12,6 +12,7 @@ from . import guards
 from .family import as_model
 from .response import CHUNK_POINTS, pole_patch
 from .ride import DEFAULT_ROUGHNESS, rail_psd, roughness_m
+from .stability import stability_status
 
 HP = 745.69987158227022  # W per mechanical horsepower (550 ft·lbf/s)
 
@@ -56,7 +57,7 @@ def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 8000,
     n_freq = guards.count(n_freq, "n_freq", minimum=2)
     guards.check_size(f"control_power: n_freq = {n_freq:,} × {V.size} speeds", n_freq * V.size, "response_points")
     roughness = roughness_m(roughness)
-    stable, status = guards.stability_status(model, V)
+    stable, status = stability_status(model, V)
     w_lo, w_hi = 2 * np.pi * band_hz[0], 2 * np.pi * band_hz[1]
     # log grid plus points packed around every lightly damped pole of every speed, so a
     # sharp resonance (near a critical speed) is integrated correctly

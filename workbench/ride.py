@@ -2,7 +2,7 @@
 
 The ASD is the stationary response to the random rail; at a speed where the vehicle is
 unstable there is none, so no number is computed there (NaN) and ``status`` says
-``"unstable (ζ = … at … Hz)"`` (:func:`workbench.guards.stability_status`).
+``"unstable (ζ = … at … Hz)"`` (:func:`workbench.stability.stability_status`).
 """
 from __future__ import annotations
 
@@ -17,8 +17,14 @@ from plants.units import G_ACCEL, speed_to_si, to_si
 from . import guards
 from .family import as_model
 from .response import output_rows, pole_patch, rail_response
-from .weighting import (SPERLING_BAND_HZ, iso_comfort_wording, iso_wd, sperling_lateral,
-                        sperling_wording)
+from .stability import stability_status
+from .weighting import (
+    SPERLING_BAND_HZ,
+    iso_comfort_wording,
+    iso_wd,
+    sperling_lateral,
+    sperling_wording,
+)
 
 #: Rail roughness parameter A of Eq. 3.11.3 (welded rail in good condition), m.
 DEFAULT_ROUGHNESS = to_si(ROUGHNESS_A, "m", "A")
@@ -170,7 +176,7 @@ def acceleration_psd(plant_or_family, frequency_hz, speeds=None, *, location="a_
     if o.unit != "m/s**2":
         raise ModelError(f"location = {o.name!r}: not an acceleration output; expected a_c, a_c1, a_c2 "
                          "or a carbody position rho (float)")
-    stable, status = guards.stability_status(model, V)
+    stable, status = stability_status(model, V)
     to_g2hz = 2 * np.pi / G_ACCEL**2
     psd = np.full((V.size, f.size), np.nan)
     if stable.any():

@@ -29,12 +29,18 @@ from plants.units import FT, INCH, MPH, speed_to_si, speeds_to_si
 from .curving import steady_curving
 from .effort import actuator_rms
 from .family import as_model
-from .guards import stability_status
 from .margins import fed_actuators, loop_margins, multiloop_disk_margin
 from .modes import modes
 from .power import control_power
 from .ride import acceleration_psd, ride_indices
-from .stability import crossings_on_grid
+from .scheduling import closed_model, system_matrices
+from .stability import (
+    UNSTABLE_TOL,
+    CriticalSpeeds,
+    Crossing,
+    crossings_on_grid,
+    stability_status,
+)
 from .tracking import rms_tracking_error
 
 F_HZ = np.logspace(-1, 2, 1500)
@@ -230,7 +236,6 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
         raise ModelError("family already holds a controller; pass it once")
     held = controller if controller is not None else family.get("controller")
     if getattr(getattr(held, "controller", held), "scheduled", False):
-        from .scheduling import score_scheduled
         return score_scheduled(family, held, V, rng, name=name, n_grid=n_grid, margins=margins)
     fam = dict(family)
     if controller is not None:
@@ -241,3 +246,35 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
     rows = [speed_row(model, v, margins=margins) for v in V]
     label = name or getattr(controller, "name", None) or desc.get("controller", {}).get("name") or "design"
     return Scorecard(label, desc, tuple(float(x) for x in rng), stab, rows)
+
+
+def score_scheduled(family, design, V, rng, *, name=None, n_grid=600, margins=True):
+    """The scorecard of a speed-scheduled design: its controller K(V) closed at each speed
+    (:mod:`workbench.scheduling`), the stability scan on the affine-in-1/V matrices."""
+    from scipy.optimize import brentq
+    sched = getattr(design, "controller", design)
+    grid = np.linspace(rng[0], rng[1], n_grid)
+    ev = np.linalg.eigvals(system_matrices(family, sched, grid))
+    a = ev.real.max(axis=-1) - UNSTABLE_TOL
+    unstable = a > 0
+    f = lambda v: np.linalg.eigvals(system_matrices(family, sched, [v])[0]).real.max() - UNSTABLE_TOL
+    crossings = []
+    for i in np.flatnonzero(unstable[1:] != unstable[:-1]):
+        vc = brentq(f, grid[i], grid[i + 1], xtol=0.01)
+        direction = "loses" if unstable[i + 1] else "regains"
+        probe = min(vc + 0.01, grid[-1]) if direction == "loses" else max(vc - 0.01, grid[0])
+        mode = max(modes(closed_model(family, sched, probe), probe), key=lambda m: m.pole.real)
+        crossings.append(Crossing(float(vc), direction, mode))
+    cs = CriticalSpeeds((float(grid[0]), float(grid[-1])), float(grid[1] - grid[0]), bool(not unstable[0]),
+                        crossings)
+    zeta = damping_ratios(ev).min(axis=-1)
+    k = int(np.argmin(zeta))
+    stab = {"stable_over_range": bool(cs.stable_at_start and not cs.crossings), "stable_at_start": cs.stable_at_start,
+            "crossings": [c.to_dict() for c in cs.crossings], "grid_points": int(n_grid),
+            "least_damping": float(zeta[k]), "least_damping_speed_m_s": float(grid[k]),
+            "max_real_part_per_s": float(ev.real.max())}
+    rows = [speed_row(closed_model(family, sched, v), v, margins=margins) for v in V]
+    desc = _describe(closed_model(family, sched, V[0]), sched(V[0]))
+    desc["controller"]["method"] = "scheduled"
+    desc["controller"]["schedule"] = {"rule": "affine in 1/V", "speed_range_m_s": list(sched.speed_range_m_s)}
+    return Scorecard(name or getattr(design, "name", "scheduled"), desc, tuple(float(x) for x in rng), stab, rows)

@@ -17,7 +17,7 @@ from .guards import UNSTABLE_TOL
 from .modes import Mode, modes
 
 __all__ = ["UNSTABLE_TOL", "Crossing", "CriticalSpeeds", "critical_speeds", "least_damped",
-           "spectral_abscissa"]
+           "spectral_abscissa", "stability_status"]
 
 #: Speeds per LAPACK batch (bounds the memory of long speed grids).
 _CHUNK = 20_000
@@ -156,3 +156,23 @@ def crossings_on_grid(model, V, abscissa, *, xtol=0.01) -> CriticalSpeeds:
         mode = max(modes(model, probe), key=lambda m: m.pole.real)
         crossings.append(Crossing(float(vc), direction, mode))
     return CriticalSpeeds((lo, hi), float(V[1] - V[0]), bool(not unstable[0]), crossings)
+
+
+def stability_status(model, speeds_m_s) -> tuple[np.ndarray, list]:
+    """Per speed: ``stable`` (max Re λ <= :data:`UNSTABLE_TOL`) and a status text,
+    ``"stable"`` or ``"unstable (ζ = -0.0123 at 0.934 Hz)"`` from the least-damped mode.
+
+    The one rule of every stationary-response analysis (ride, tracking, control power):
+    at an unstable speed the response to the rail grows without bound, so no number is
+    computed there and its status says why.
+    """
+    V = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
+    stable = spectral_abscissa(model, V) <= UNSTABLE_TOL
+    status = []
+    for v, ok in zip(V, stable):
+        if ok:
+            status.append("stable")
+        else:
+            m = modes(model, v)[0]
+            status.append(f"unstable (ζ = {m.damping_ratio:.3g} at {m.frequency_hz:.3g} Hz)")
+    return stable, status

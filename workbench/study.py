@@ -6,24 +6,18 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import warnings
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import plants
 from plants import ParameterError
 from plants.loading import read_toml
 from plants.units import speed_to_si
 
 from . import guards
+from .study_tables import Design, StudyError, _at, _check_keys, _err, _string, _vehicle  # noqa: F401
 
 SECTIONS = ("stability", "root_locus", "map", "asd", "ride", "tracking", "curving", "power",
             "margins", "comparison", "designs", "certificates", "replication")
-
-
-class StudyError(ValueError):
-    """A study file is malformed; the message names file, key path and expectation."""
 
 
 #: The embedded default study (the README's main job): the thesis baseline.
@@ -54,20 +48,6 @@ DEFAULT_STUDY = {
 
 
 @dataclass(frozen=True)
-class Design:
-    """One model × controller: a plant family plus how it was made."""
-
-    name: str
-    family: dict
-    model: dict
-    controller: dict
-    gain_param: str | None          # a scalar the root locus runs over, if any
-    gain_value: float | None
-    synthesis: object = None        # the controllers.Design of a designed controller
-    bound: bool = False             # a full-state bound: scored on its design model only
-
-
-@dataclass(frozen=True)
 class Study:
     name: str
     title: str
@@ -89,69 +69,6 @@ class Study:
     def digest(self) -> str:
         """SHA-256 of the study's canonical JSON (the report's provenance)."""
         return hashlib.sha256(json.dumps(self.source, sort_keys=True, default=str).encode()).hexdigest()
-
-
-def _err(where, path, msg):
-    return StudyError(f"{where}: {path}: {msg}")
-
-
-@contextmanager
-def _at(where, path):
-    """Errors (ValueError, TypeError) and warnings raised inside carry ``where: path:``."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            yield
-        except StudyError:
-            raise
-        except (ValueError, TypeError) as exc:
-            raise _err(where, path, str(exc)) from None
-    for w in caught:
-        warnings.warn(f"{where}: {path}: {w.message}", w.category, stacklevel=4)
-
-
-def _check_keys(table, allowed, where, path):
-    if not isinstance(table, dict):
-        raise _err(where, path, f"expected a table, got {type(table).__name__} {table!r}")
-    unknown = sorted(set(table) - set(allowed))
-    if unknown:
-        raise _err(where, f"{path}.{unknown[0]}" if path else unknown[0],
-                   f"unknown key; expected one of {sorted(allowed)}")
-
-
-def _string(table, key, where, path, default=None):
-    value = table.get(key, default)
-    if value is not None and not (isinstance(value, str) and value.strip()):
-        raise _err(where, f"{path}.{key}", f"expected a non-empty string, got {value!r}")
-    return value
-
-
-def _vehicle(table, where, path, base=None):
-    _check_keys(table, {"preset", "params", "overrides"}, where, path)
-    if "params" in table and "preset" in table:
-        raise _err(where, path, "give either 'preset' (with 'overrides') or 'params', not both")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            if "params" in table:
-                p = plants.params_from_mapping(table["params"], where=f"{path}.params")
-            elif "preset" in table:
-                name = table["preset"]
-                if not isinstance(name, str) or name not in plants.PRESETS:
-                    raise _err(where, f"{path}.preset", f"unknown preset {name!r}; expected one of "
-                               f"{sorted(plants.PRESETS)}")
-                p = plants.PRESETS[name]()
-            elif base is None:
-                raise _err(where, path, "expected 'preset' or 'params'")
-            else:
-                p = base
-            if "overrides" in table:
-                p = plants.params_from_mapping(table["overrides"], base=p, where=f"{path}.overrides")
-        except ParameterError as exc:
-            raise StudyError(f"{where}: {exc}") from None
-    for w in caught:                              # the parameter's message names the field
-        warnings.warn(f"{where}: {path}: {w.message}", w.category, stacklevel=3)
-    return p
 
 
 def _speeds(values, where, path):

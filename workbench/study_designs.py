@@ -10,7 +10,7 @@ from plants.control_law import GAIN_NAMES, GAIN_UNITS
 from plants.units import to_si
 
 from . import study_synthesis as synthesis
-from .study import Design, StudyError, _at, _check_keys, _err, _string, _vehicle
+from .study_tables import Design, StudyError, _at, _check_keys, _err, _string, _vehicle
 
 #: Keys each controller type takes besides type, trucks, vehicle and name; (required).
 CONTROLLER_KEYS = {

@@ -13,7 +13,7 @@ from .family import as_model
 from .margins import loop_margins
 from .power import control_power
 from .ride import acceleration_psd, ride_indices
-from .stability import critical_speeds
+from .stability import critical_speeds, stability_status
 from .tracking import rms_tracking_error
 
 
@@ -81,7 +81,7 @@ def design_summary(family, speeds, *, name="design", speed_range=(1.0, 150.0),
     guards.check_size(f"design_summary: {V.size:,} speeds × {f.size:,} frequencies", V.size * f.size,
                       "response_points")
     crit = critical_speeds(model, speed_range)
-    stable, status = guards.stability_status(model, V)
+    stable, status = stability_status(model, V)
     rows = []
     for v, ok, st in zip(V, stable, status):
         r = {"speed_m_s": float(v), "speed_mph": float(v / MPH), "stable": bool(ok), "status": st}

@@ -13,6 +13,7 @@ from . import guards
 from .family import as_model
 from .response import output_rows, pole_patch, rail_response
 from .ride import DEFAULT_ROUGHNESS, roughness_m
+from .stability import stability_status
 
 
 def _tail(o, offsets, V, W):
@@ -90,7 +91,7 @@ def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: 
     o = output_rows(model, output)
     if o.unit != "m" or not np.any(o.w_row):
         raise ModelError(f"output {o.name!r} is not a tracking error (expected te, te1, te2)")
-    stable, status = guards.stability_status(model, V)
+    stable, status = stability_status(model, V)
     rms, acc = np.full(len(V), np.nan), np.full(len(V), np.nan)
     y_only = type(o)(o.name, o.unit, "", o.q_row, o.v_row, o.a_row, 0 * o.w_row)
     for i in np.flatnonzero(stable):

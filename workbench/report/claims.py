@@ -12,6 +12,7 @@ from scipy.optimize import brentq
 
 import controllers
 import plants
+from plants.units import FT, INCH, MPH
 
 from ..curving import closed_form_lmo, steady_curving
 from ..family import as_model
@@ -20,7 +21,6 @@ from ..ride import acceleration_psd
 from ..stability import critical_speeds, spectral_abscissa
 from ..tracking import rms_tracking_error
 
-from plants.units import FT, INCH, MPH
 SLUG_IN2 = 14.593902937206364 * INCH**2
 OK, CHART, DIFF = "reproduced", "reproduced within the chart-reading tolerance", "differs"
 

@@ -6,7 +6,8 @@ import json
 
 from .. import plotting
 from .claims import compute_claims
-from .markdown import provenance_md as _provenance_md, table as _table
+from .markdown import provenance_md as _provenance_md
+from .markdown import table as _table
 from .thesis_figures import FIGURES
 from .writer import staged_directory
 

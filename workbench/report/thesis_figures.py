@@ -7,7 +7,7 @@ import numpy as np
 import controllers
 import plants
 
-from .. import guards, plotting
+from .. import plotting
 from ..curving import closed_form_lmo
 from ..family import as_model
 from ..maps import stability_map
@@ -15,12 +15,13 @@ from ..modes import modes
 from ..power import control_power
 from ..ride import acceleration_psd
 from ..rootlocus import root_locus
-from ..stability import critical_speeds, spectral_abscissa
+from ..stability import critical_speeds, spectral_abscissa, stability_status
 from ..tracking import rms_tracking_error
 from .claims import CHART, DIFF, OK
 
 plt = plotting.plt
 from plants.units import FT, INCH, MPH
+
 F = np.logspace(-1, 2, 1500)
 BASE = plants.thesis_baseline
 RIW = plants.thesis_riw_baseline
@@ -149,7 +150,7 @@ def fig_4_8():
     fig = _asd_fig(cur, "Fig. 4-8: K_b × 0.5, 1, 2 at 100 mph")
     pk = [_peak(f[0], f[1])[1] for f in cur.values()]
     nums = {f"peak_{i}": v for i, v in enumerate(pk)}
-    status = {k: guards.stability_status(as_model(f[0]), [f[1]])[1][0] for k, f in cur.items()}
+    status = {k: stability_status(as_model(f[0]), [f[1]])[1][0] for k, f in cur.items()}
     text = "; ".join(f"{k}: {v:.3e} g²/Hz" if np.isfinite(v) else f"{k}: {status[k]}, no stationary ASD"
                      for k, v in zip(cur, pk))
     # all three must be stable and ordered to reproduce the figure; K_b × 0.5 is not stable
