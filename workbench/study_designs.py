@@ -32,6 +32,18 @@ def _number(c, key, where, path):
     return float(v)
 
 
+def _choice_list(c, key, what, allowed, where, path) -> list:
+    """``c[key]``: a non-empty list of names from ``allowed`` (all of them if absent)."""
+    names = c.get(key, list(allowed))
+    if not isinstance(names, list) or not names:
+        raise _err(where, f"{path}.{key}", f"expected a non-empty list of {what} names from "
+                   f"{list(allowed)}, got {names!r}")
+    for k, t in enumerate(names):
+        if t not in allowed:
+            raise _err(where, f"{path}.{key}[{k}]", f"unknown {what} {t!r}; expected one of {list(allowed)}")
+    return names
+
+
 def _controller(c, where, path, base_dir=None):
     """Check one [[controllers]] table; returns (type, trucks, parsed values)."""
     if not isinstance(c, dict):
@@ -48,21 +60,8 @@ def _controller(c, where, path, base_dir=None):
         if key not in c:
             raise _err(where, f"{path}.{key}", f"missing; a {kind!r} controller needs {list(required)}")
     _string(c, "name", where, path)
-    trucks = c.get("trucks", list(plants.TRUCKS))
-    if not isinstance(trucks, list) or not trucks:
-        raise _err(where, f"{path}.trucks", f"expected a non-empty list of truck names from "
-                   f"{list(plants.TRUCKS)}, got {trucks!r}")
-    for k, t in enumerate(trucks):
-        if t not in plants.TRUCKS:
-            raise _err(where, f"{path}.trucks[{k}]", f"unknown truck {t!r}; expected one of {list(plants.TRUCKS)}")
-    carbodies = c.get("carbodies", list(plants.CARBODIES))
-    if not isinstance(carbodies, list) or not carbodies:
-        raise _err(where, f"{path}.carbodies", f"expected a non-empty list of carbody names from "
-                   f"{list(plants.CARBODIES)}, got {carbodies!r}")
-    for k, t in enumerate(carbodies):
-        if t not in plants.CARBODIES:
-            raise _err(where, f"{path}.carbodies[{k}]",
-                       f"unknown carbody {t!r}; expected one of {list(plants.CARBODIES)}")
+    trucks = _choice_list(c, "trucks", "truck", plants.TRUCKS, where, path)
+    _choice_list(c, "carbodies", "carbody", plants.CARBODIES, where, path)
     values = {}
     if kind in synthesis.METHOD_KEYS:
         return kind, trucks, synthesis.parse(kind, c, where, path, base_dir)
