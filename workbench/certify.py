@@ -6,6 +6,9 @@ The closed loop's first-order matrix is affine in θ = 1/V (s/m), A(θ) = A0 + �
 θ ∈ [1/V_hi, 1/V_lo] between two vertex matrices.  A Lyapunov LMI that holds at both
 vertices, with a common P or with P(θ) affine and the multi-convexity condition (Gahinet,
 Apkarian & Chilali 1996), holds at every speed in between (:mod:`workbench.lyapunov`).
+Where the SDP fails (a solver error or too little margin on a badly conditioned closed
+loop), a Lyapunov matrix piecewise affine in θ from Lyapunov equations at bisected
+breakpoints proves the same for Re λ < −α without a solver (:mod:`workbench.piecewise`).
 
 What "certified" means: for every constant speed in the interval the closed loop's poles
 lie in the region asked (Re λ < −α, and damping ratio > ζ if given).  A common P proves
@@ -24,6 +27,7 @@ from plants import ModelError
 from plants.units import FT
 
 from . import lyapunov as lmi
+from . import piecewise
 from .lpv import (
     balancing,
     closed_loop_matrices,
@@ -48,7 +52,7 @@ THRESHOLD = 1e-9
 AFFINE_TOL = 1e-9
 #: Levels per box parameter in the dense check grid (θ gets ``n_grid`` levels).
 BOX_LEVELS = 5
-_FORMS = ("auto", "common", "affine")
+_FORMS = ("auto", "common", "affine", "piecewise")
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,7 +66,8 @@ class Certificate:
         eigenvalue grid inside the region.
     speed_range_m_s : (V_lo, V_hi), m/s
     decay_rate_1_s, damping : the region asked: Re λ < −α (1/s), damping ratio > ζ (or None)
-    lyapunov : 'common', 'affine' (P(θ) = P0 + θ·P1) or 'none' (nothing was feasible)
+    lyapunov : 'common', 'affine' (P(θ) = P0 + θ·P1), 'piecewise' (P(θ) affine between
+        ``breakpoints_m_s``) or 'none' (nothing was feasible)
     solver, status, solve_time_s : of the attempt reported (every attempt in ``attempts``)
     margins : relative margins re-checked in numpy (positive holds; see
         :func:`workbench.lyapunov.vertex_margins` and :func:`workbench.lyapunov.grid_margins`)
@@ -73,7 +78,9 @@ class Certificate:
     vertices : one dict per vertex (``label``, ``speed_m_s``, ``theta_s_m``, ``params``)
     A_vertices : closed-loop matrices at the vertices, SI (1/s), block order ``state_names``
     state_scale, time_scale_1_s : the scaling Â = T⁻¹AT/w0, T = diag(state_scale)
-    P : Lyapunov matrix per vertex in scaled coordinates (None if nothing was feasible)
+    P : Lyapunov matrix per vertex (per breakpoint for 'piecewise') in scaled coordinates
+        (None if nothing was feasible)
+    breakpoints_m_s : speeds of the piecewise form's breakpoints, V_hi first (else empty)
     reasons : why it is not certified (empty when certified)
     """
 
@@ -98,6 +105,7 @@ class Certificate:
     time_scale_1_s: float = 1.0
     A_vertices: np.ndarray = field(default=None, repr=False)
     P: np.ndarray | None = field(default=None, repr=False)
+    breakpoints_m_s: tuple = ()
 
     @property
     def min_margin(self) -> float:
@@ -120,6 +128,8 @@ class Certificate:
                 "params_box": {k: list(v) for k, v in self.params_box.items()},
                 "vertices": [dict(v) for v in self.vertices], "attempts": [dict(a) for a in self.attempts],
                 "reasons": list(self.reasons), "n_states": len(self.state_names),
+                "pieces": max(len(self.breakpoints_m_s) - 1, 0),
+                "breakpoints_m_s": [float(v) for v in self.breakpoints_m_s],
                 "scaling": {"method": "diagonal similarity: LAPACK gebal of sum |A_v| (powers of two) "
                                       "and time scale w0 = 2^round(log2 max ||T^-1 A_v T||)",
                             "state_scale": [float(x) for x in self.state_scale],
@@ -136,11 +146,15 @@ class Certificate:
         grid = (f"dense grid of {g['n_points']} points: max Re λ = {g['max_real_pole_1_s']:.4g} 1/s "
                 f"at {g['max_real_at_speed_m_s']:.4g} m/s, min ζ = {g['min_damping']:.4g}")
         if self.certified:
-            form = ("common quadratic Lyapunov function (also under arbitrarily fast speed changes)"
-                    if self.lyapunov == "common" else "Lyapunov matrix affine in 1/V (multi-convex)")
+            form = {"common": "common quadratic Lyapunov function (also under arbitrarily fast speed changes)",
+                    "affine": "Lyapunov matrix affine in 1/V (multi-convex)",
+                    "piecewise": f"Lyapunov matrix piecewise affine in 1/V over {len(self.breakpoints_m_s) - 1} "
+                                 "pieces (Lyapunov equations at the breakpoints, bound checked on each piece)",
+                    }[self.lyapunov]
+            how = (f"{self.solver}, {self.status}" if self.lyapunov == "piecewise" else f"{self.solver} {self.status}")
             return (f"certified over {span}{box}: {region} at every speed — {form}; smallest re-checked "
-                    f"margin {self.min_margin:.3g} (threshold {self.threshold:.0e}); {self.solver} "
-                    f"{self.status} in {self.solve_time_s:.3g} s; {grid}.")
+                    f"margin {self.min_margin:.3g} (threshold {self.threshold:.0e}); {how} in "
+                    f"{self.solve_time_s:.3g} s; {grid}.")
         return f"NOT certified over {span}{box} for {region}: " + "; ".join(self.reasons) + f"; {grid}."
 
 
@@ -165,7 +179,9 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
     speed_range : (V_lo, V_hi), m/s or quantity strings ('600 ft/s'); 0 < V_lo < V_hi.
     decay_rate : α ≥ 0, 1/s: certify Re λ < −α.
     damping : ζ in [0, 1) or None: also certify a damping ratio > ζ (conic sector).
-    lyapunov : 'auto' (common P, then affine P(θ) if that fails), 'common' or 'affine'.
+    lyapunov : 'auto' (common P, then affine P(θ), then — without ``damping`` or
+        ``params_box`` — piecewise-affine P(θ), each if the one before fails), 'common',
+        'affine' or 'piecewise'.
     solver : a cvxpy SDP back-end ('CLARABEL', 'SCS').
     threshold : relative margin each re-check must exceed (default :data:`THRESHOLD`);
         it plays the role of the strictness ε of AᵀP + PA ⪯ −εI.
@@ -194,6 +210,9 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
        matrix and the exact bound over the box, each relative to its scale (> ``threshold``),
        and the LMI with the solved P(θ) on the dense grid of true closed-loop matrices.
        ``certified`` only if all pass.
+    6. 'piecewise' (:func:`workbench.piecewise.solve`): Lyapunov equations at breakpoints
+       of θ, pieces bisected until each piece's exact bound passes the same threshold, and
+       the same dense-grid re-check with P(θ) interpolated piece by piece.
     """
     lo, hi = speed_interval(speed_range)
     alpha = _nonnegative(decay_rate, "decay_rate", "1/s")
@@ -209,6 +228,10 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
     box = _box(params_box, fam["params"])
     names = list(box)
     k = len(names)
+    if lyapunov == "piecewise" and (zeta is not None or k):
+        raise ModelError("lyapunov = 'piecewise' certifies Re λ < −α over speed only: not with damping "
+                         "(the cone LMI is not a Lyapunov equation) or params_box (one P for every corner); "
+                         "use 'common' or 'affine'")
 
     corners = np.array(list(itertools.product((0.0, 1.0), repeat=1 + k)))
     levels = [np.linspace(0.0, 1.0, n_grid)] + [np.linspace(0.0, 1.0, BOX_LEVELS)] * k
@@ -238,25 +261,42 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
         form, attempts, margins, reasons = "none", [], {}, violations
         sol = {"P": None, "status": "not attempted", "solve_time_s": 0.0}
     else:
-        forms = ["common", "affine"] if lyapunov == "auto" else [lyapunov]
+        forms = [lyapunov]
+        if lyapunov == "auto":
+            forms = ["common", "affine"] + (["piecewise"] if zeta is None and not k else [])
+
+        def at(u):
+            return scaled(_matrices(fam, sched, (lo, hi), box, np.asarray(u, float)[:, None]), s, w0)
         form, sol, margins, reasons, attempts = _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver,
-                                                       threshold, corner_labels)
+                                                       threshold, corner_labels, at)
     ok = not reasons
+    pw = form == "piecewise" and sol["P"] is not None
     return Certificate(
         certified=ok, speed_range_m_s=(lo, hi), decay_rate_1_s=alpha, damping=zeta,
-        lyapunov=form if sol["P"] is not None else "none", solver=solver, status=sol["status"],
+        lyapunov=form if sol["P"] is not None else "none",
+        solver="scipy Lyapunov equations (no SDP)" if form == "piecewise" else solver, status=sol["status"],
         solve_time_s=sol["solve_time_s"], margins=margins, threshold=float(threshold),
         affinity_error=float(err.max()), grid=grid, params_box=box, vertices=vertices,
         attempts=tuple(attempts), reasons=tuple(reasons),
         state_names=state_names(closed_model(fam, sched, speed=hi)), state_scale=s,
-        time_scale_1_s=w0, A_vertices=A_c, P=sol["P"])
+        time_scale_1_s=w0, A_vertices=A_c, P=sol["P"],
+        breakpoints_m_s=tuple(_speed(x, lo, hi) for x in sol["s"]) if pw else ())
 
 
-def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labels):
-    """Each Lyapunov form in turn until one passes every re-check; the last attempt otherwise."""
+def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labels, at):
+    """Each Lyapunov form in turn until one passes every re-check; the last attempt otherwise.
+    ``at(u)``: scaled closed-loop matrices at θ-coordinates u (for the piecewise form)."""
     attempts = []
     bound = lmi.P_BOUND
     for form in forms:
+        if form == "piecewise":
+            sol, margins, reasons = _piecewise(at, Ah_g, U, alpha_hat, threshold)
+            attempts.append({"lyapunov": form, "status": sol["status"], "solve_time_s": sol["solve_time_s"],
+                             "objective_t": math.nan, "pieces": sol["pieces"],
+                             "min_margin": min(margins.values(), default=math.nan)})
+            if not reasons:
+                break
+            continue
         sol = lmi.solve(Ah_v, alpha_hat, zeta, form, solver, p_bound=bound)
         reasons, margins = [], {}
         if sol["P"] is None:
@@ -275,6 +315,18 @@ def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labe
         if not reasons:
             break
     return form, sol, margins, reasons, attempts
+
+
+def _piecewise(at, Ah_g, U, alpha_hat, threshold):
+    """The piecewise form and its re-checks (the pieces' bounds, then the dense grid)."""
+    sol = piecewise.solve(at, alpha_hat, threshold)
+    if sol["P"] is None:
+        return sol, {}, [f"piecewise P: {sol['status']}"]
+    margins = dict(sol["margins"])
+    margins.update(lmi.grid_margins(Ah_g, piecewise.at_points(sol, U[:, 0]), alpha_hat, None))
+    reasons = [f"piecewise P: margin {key} = {m:.3g} below {threshold:.0e}"
+               for key, m in margins.items() if not m >= threshold]
+    return sol, margins, reasons
 
 
 def _why_not_affine(fam, sched, rng=None) -> str:

@@ -7,6 +7,7 @@ closed loop assembled afresh at 2000 speeds (uniform in V, so not the certificat
 import control as ct
 import numpy as np
 import pytest
+from dense_grid import FT, dense
 
 import plants
 from controllers import gains_controller, relative_steering, steering_scale
@@ -18,23 +19,6 @@ from workbench import lyapunov as lmi
 from workbench.certified_bound import largest_certified
 from workbench.certify import certify
 from workbench.lpv import balancing, closed_loop_matrices, scaled, with_controller
-from workbench.scoring import damping_ratios
-
-FT = 0.3048
-N_DENSE = 2000
-
-
-def dense(family, speed_range, controller=None, n=N_DENSE):
-    """(max Re λ (1/s), min ζ) over n speeds, assembled without the certificate's code."""
-    lo, hi = speed_range
-    V = np.linspace(lo, hi, n)
-    if controller is None or not getattr(controller, "scheduled", False):
-        fam = dict(family) if controller is None else dict(family, controller=controller)
-        lam = np.linalg.eigvals(system_matrix(as_model(fam), V))
-    else:
-        lam = np.stack([np.linalg.eigvals(system_matrix(as_model(dict(family, controller=controller(v))), v))
-                        for v in V])
-    return lam.real.max(), damping_ratios(lam).min()
 
 
 @pytest.fixture(scope="module")

@@ -48,7 +48,9 @@ def certificates_md(items, study) -> list:
     md = ["## Certificates of stability over the speed range", "",
           f"Closed-loop stability for every speed in {fmt(lo)}–{fmt(hi)} m/s ({fmt(lo / FT)}–{fmt(hi / FT)} ft/s), "
           "by Lyapunov LMIs at the two vertices θ = 1/V_hi, 1/V_lo (common P, else P(θ) affine with "
-          "multi-convexity; CLARABEL via cvxpy, states balanced first), every LMI re-checked in numpy "
+          "multi-convexity; CLARABEL via cvxpy, states balanced first; where the SDP fails, P(θ) piecewise "
+          "affine from Lyapunov equations at bisected breakpoints, each piece's exact bound checked), "
+          "every LMI re-checked in numpy "
           "(smallest eigenvalue margin, threshold 1e-9 relative) and the closed loop checked on a dense "
           "eigenvalue grid. 'NOT certified' says why.", ""]
     rows = []

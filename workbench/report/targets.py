@@ -19,6 +19,20 @@ from .markdown import fmt, table
 
 THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
 WHOLE_RANGE = ("fixed", "scheduled")
+#: Why a whole-range design can miss a target: what its method optimises and what it leaves
+#: as an outcome (said under the table whenever a target is missed).
+WHY = {
+    "fixed": ("Why: one structured law (the same matrices at every speed, a wash-out keeping curving) is "
+              "tuned first for the worst damping over the tuning range with the loop margins as penalties at "
+              "the design speeds, then for the worst H2 cost there; tracking and ASD are what it gives up "
+              "against laws that need to hold over a narrower range only."),
+    "scheduled": ("Why: the LPV synthesis minimises one bound γ on the H∞ norm of the weighted performance "
+                  "channels with Lyapunov matrices common to the whole schedule; loop margins and control power "
+                  "are not constraints of that convex problem but outcomes of the weights (the study file's "
+                  "`weights`)."),
+}
+_HOW = {"common": "common Lyapunov matrix (vertex LMIs)", "affine": "Lyapunov matrix affine in 1/V (vertex LMIs)",
+        "piecewise": "Lyapunov matrix piecewise affine in 1/V (Lyapunov equations, no SDP)"}
 
 
 def _fmt_inf(x):
@@ -66,7 +80,7 @@ def targets_md(results, study, cert_items=None) -> list:
         if d.name in certs:
             c, own = certs[d.name]
             ok = c.certified or (own is not None and own["certified"])
-            how = ("vertex LMIs, re-checked" if c.certified else
+            how = (_HOW.get(c.lyapunov, c.lyapunov) + ", re-checked" if c.certified else
                    "the synthesis's Lyapunov matrix, re-checked" if ok else "; ".join(c.reasons)[:300])
             if not ok and own is not None:
                 m = min(own["margins"].values())
@@ -118,6 +132,8 @@ def targets_md(results, study, cert_items=None) -> list:
                f"{met} of {len(rows)} targets met. Where one is not, the row says by how much.", ""]
         md.append(table(["target", "verdict", "achieved"], rows))
         md.append("")
+        if met < len(rows):
+            md += [WHY[d.synthesis.method], ""]
     if md:
         md = ["## Whole-range designs against their targets", ""] + md
     return md
