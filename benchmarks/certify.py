@@ -13,7 +13,12 @@ Prints, in one run and against baselines measured in the same run:
      over a speed grid; the scheduled LPV controller), each against a single-speed H2
      synthesis (control.h2syn) of the same vehicle in the same run, and the certificate of
      the designed fixed law against the dense grid, as in (a)/(b).
+ (e) the committed speed-scheduled RC-RPB controller (reports/designs/controllers, a
+     44-state closed loop): the piecewise-affine Lyapunov certificate (Lyapunov equations,
+     no SDP) against the SDP forms (common, then affine P; CLARABEL) and against the dense
+     eigenvalue grid of the same scheduled closed loop at N_GRID speeds.
 Each time is the best of 3 runs (benchmarks/timing.py); the Monte Carlo runs once.
+`python benchmarks/certify.py e` runs section (e) alone.
 """
 import platform
 import time
@@ -100,6 +105,35 @@ def main():
           f"({c.lyapunov}) {ta:.3f} s vs eigenvalues at {N_GRID} speeds {tb:.4f} s ({ta / tb:.1f}x); "
           f"grid max Re {lam.real.max():.4g} 1/s")
 
+    scheduled_rpb(p)
+
+
+def scheduled_rpb(p):
+    import scipy.io
+
+    from controllers.design import ScheduledController
+    from controllers.io import load_controller
+    from workbench.scheduling import system_matrices
+    path = "reports/designs/controllers/whole-range-scheduled-rpb-vertex{}.mat"
+    S = ScheduledController([(float(scipy.io.loadmat(path.format(v))["theta"].squeeze()),
+                              load_controller(path.format(v))) for v in (1, 2)])
+    fam, rng = dict(params=p, carbody="rpb"), (10 * 0.3048, 600 * 0.3048)
+    print("\n(e) the committed scheduled RC-RPB controller over 10-600 ft/s (44-state closed loop)")
+    tp, c = best(lambda: certify(fam, S, rng, lyapunov="piecewise"))
+    V = np.linspace(*rng, N_GRID)
+    tb, lam = best(lambda: np.linalg.eigvals(system_matrices(fam, S, V)))
+    print(f"piecewise (Lyapunov equations): {'certified' if c.certified else 'not certified'} over "
+          f"{len(c.breakpoints_m_s) - 1} pieces, margin {c.min_margin:.3g}, {tp:.3f} s vs eigenvalues at {N_GRID} "
+          f"speeds {tb:.3f} s ({tp / tb:.2f}x); grid max Re {lam.real.max():.4g} 1/s")
+    for form in ("common", "affine"):
+        ts, cs = best(lambda: certify(fam, S, rng, lyapunov=form), repeat=1)
+        print(f"SDP form {form:6s} (CLARABEL): {'certified' if cs.certified else 'not certified'} in {ts:.2f} s "
+              f"({ts / tp:.0f}x piecewise): {'; '.join(cs.reasons)[:160]}")
+
 
 if __name__ == "__main__":
-    main()
+    import sys
+    if sys.argv[1:] == ["e"]:            # only section (e): python benchmarks/certify.py e
+        scheduled_rpb(plants.thesis_baseline())
+    else:
+        main()

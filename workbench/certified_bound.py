@@ -42,15 +42,16 @@ class CertifiedBound:
         lo, hi = self.speed_range_m_s
         span = f"{lo:.4g}–{hi:.4g} m/s ({lo / FT:.4g}–{hi / FT:.4g} ft/s)"
         if self.value is None:
-            return f"not certified stable over {span}: " + "; ".join(self.certificate.reasons)
+            return f"Not certified stable over {span}: " + "; ".join(self.certificate.reasons) + "."
         head = ""
         if requested is not None:
             ok = requested <= self.value
             head = (f"{sym} = {requested:.4g}{unit} is certified; " if ok else
                     f"LMI infeasible at the requested {sym} = {requested:.4g}{unit}: ")
-        return (f"{head}the largest certified {sym} over {span} is {self.value:.4g}{unit} (bisection "
-                f"bracket {self.bracket[0]:.4g}–{self.bracket[1]:.4g}{unit}; the dense eigenvalue grid "
-                f"bounds it by {self.grid_bound:.4g}{unit}; {self.certificate.lyapunov} P)")
+        out = (f"{head}the largest certified {sym} over {span} is {self.value:.4g}{unit} (bisection "
+               f"bracket {self.bracket[0]:.4g}–{self.bracket[1]:.4g}{unit}; the dense eigenvalue grid "
+               f"bounds it by {self.grid_bound:.4g}{unit}; {self.certificate.lyapunov} P).")
+        return (out[0].upper() if out[0].isascii() else out[0]) + out[1:]
 
 
 def largest_certified(family, controller=None, speed_range=None, *, quantity="damping", steps=8,

@@ -50,7 +50,7 @@ THRESHOLD = 1e-9
 #: Largest deviation of the closed loop from affinity (multi-affinity on a box) accepted,
 #: relative to the vertex matrices' 2-norm in scaled coordinates.
 AFFINE_TOL = 1e-9
-#: Levels per box parameter in the dense check grid (θ gets ``n_grid`` levels).
+#: Levels per box parameter in the dense check grid (θ gets 2·``n_grid`` levels).
 BOX_LEVELS = 5
 _FORMS = ("auto", "common", "affine", "piecewise")
 
@@ -189,12 +189,13 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
         strings), e.g. ``{"f": (0.5 * f, 1.5 * f)}``: certify the box of (θ, parameters),
         the LMIs at its 2**(k+1) corners with P depending on θ only (A must be
         multi-affine, e.g. in (θ, f): θ·f enters through C1/V; checked on the grid).
-    n_grid : θ levels of the dense check grid (uniform in θ, vertices included).
+    n_grid : speed levels of the dense check grid: ``n_grid`` uniform in θ and ``n_grid``
+        uniform in V (vertices included; uniform in θ alone would leave the fast end sparse).
 
     Method
     ------
     1. A at the vertices from :func:`plants.realization.system_matrix` of the closed model,
-       and on a dense grid (``n_grid`` θ levels × 5 levels per box parameter); the grid's
+       and on a dense grid (2·``n_grid`` speed levels × 5 levels per box parameter); the grid's
        distance from the (multi-)affine interpolation of the vertices must be below
        :data:`AFFINE_TOL`, else :class:`plants.ModelError` says why.
     2. Scaling: one diagonal similarity T for all vertices (LAPACK balancing of Σ|A_v|) and a
@@ -234,7 +235,7 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
                          "use 'common' or 'affine'")
 
     corners = np.array(list(itertools.product((0.0, 1.0), repeat=1 + k)))
-    levels = [np.linspace(0.0, 1.0, n_grid)] + [np.linspace(0.0, 1.0, BOX_LEVELS)] * k
+    levels = [_theta_levels(lo, hi, n_grid)] + [np.linspace(0.0, 1.0, BOX_LEVELS)] * k
     U = np.array(list(itertools.product(*levels)))
     A_c = _matrices(fam, sched, (lo, hi), box, corners)
     A_g = _matrices(fam, sched, (lo, hi), box, U)
@@ -268,7 +269,7 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
         def at(u):
             return scaled(_matrices(fam, sched, (lo, hi), box, np.asarray(u, float)[:, None]), s, w0)
         form, sol, margins, reasons, attempts = _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver,
-                                                       threshold, corner_labels, at)
+                                                       threshold, corner_labels, at, (lo, hi), w0)
     ok = not reasons
     pw = form == "piecewise" and sol["P"] is not None
     return Certificate(
@@ -283,14 +284,15 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
         breakpoints_m_s=tuple(_speed(x, lo, hi) for x in sol["s"]) if pw else ())
 
 
-def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labels, at):
+def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labels, at, speeds, w0):
     """Each Lyapunov form in turn until one passes every re-check; the last attempt otherwise.
-    ``at(u)``: scaled closed-loop matrices at θ-coordinates u (for the piecewise form)."""
+    ``at(u)``: scaled closed-loop matrices at θ-coordinates u (for the piecewise form),
+    ``speeds`` = (V_lo, V_hi) and ``w0`` the time scale (for its messages)."""
     attempts = []
     bound = lmi.P_BOUND
     for form in forms:
         if form == "piecewise":
-            sol, margins, reasons = _piecewise(at, Ah_g, U, alpha_hat, threshold)
+            sol, margins, reasons = _piecewise(at, Ah_g, U, alpha_hat, threshold, speeds, w0)
             attempts.append({"lyapunov": form, "status": sol["status"], "solve_time_s": sol["solve_time_s"],
                              "objective_t": math.nan, "pieces": sol["pieces"],
                              "min_margin": min(margins.values(), default=math.nan)})
@@ -317,11 +319,23 @@ def _solve(forms, Ah_v, Ah_g, U, alpha_hat, zeta, solver, threshold, corner_labe
     return form, sol, margins, reasons, attempts
 
 
-def _piecewise(at, Ah_g, U, alpha_hat, threshold):
-    """The piecewise form and its re-checks (the pieces' bounds, then the dense grid)."""
+def _piecewise(at, Ah_g, U, alpha_hat, threshold, speeds, w0):
+    """The piecewise form and its re-checks (the pieces' bounds, then the dense grid);
+    a failure is said at its speed with the closed loop's largest Re λ there."""
     sol = piecewise.solve(at, alpha_hat, threshold)
     if sol["P"] is None:
-        return sol, {}, [f"piecewise P: {sol['status']}"]
+        a, b = sol["worst_piece"]
+        re = max(float(np.linalg.eigvals(A).real.max()) * w0 for A in at(np.array(sorted({a, b}))))
+        Va, Vb = (_speed(x, *speeds) for x in (a, b))
+        where = (f"{Va:.4g} m/s ({Va / FT:.4g} ft/s)" if a == b else
+                 f"{Vb:.4g}–{Va:.4g} m/s ({Vb / FT:.4g}–{Va / FT:.4g} ft/s)")
+        if a == b:
+            why = (f"piecewise P: at {where}, between the dense grid's points, the closed loop has max Re λ = "
+                   f"{re:.4g} 1/s, violating {_half_plane(alpha_hat * w0)} (no certificate can exist)")
+        else:
+            why = (f"piecewise P: {sol['status']}; the narrowest failing piece is {where}, max Re λ "
+                   f"{re:.4g} 1/s at its ends (a pole close to the edge of Re λ < −α, or the piece's bound too loose)")
+        return sol, {}, [why]
     margins = dict(sol["margins"])
     margins.update(lmi.grid_margins(Ah_g, piecewise.at_points(sol, U[:, 0]), alpha_hat, None))
     reasons = [f"piecewise P: margin {key} = {m:.3g} below {threshold:.0e}"
@@ -378,6 +392,13 @@ def _box(params_box, params) -> dict:
     if len(out) > 3:
         raise ModelError(f"params_box: {len(out)} parameters; at most 3 (2**(k+1) vertices, 5**k grid levels)")
     return out
+
+
+def _theta_levels(lo, hi, n):
+    """θ-coordinates u ∈ [0, 1] of n speeds uniform in θ and n uniform in V, merged."""
+    V = np.linspace(lo, hi, n)[1:-1]
+    u = (1.0 / V - 1.0 / hi) / (1.0 / lo - 1.0 / hi)
+    return np.unique(np.concatenate([np.linspace(0.0, 1.0, n), np.clip(u, 0.0, 1.0)]))
 
 
 def _speed(u, lo, hi):

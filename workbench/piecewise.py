@@ -115,7 +115,7 @@ def solve(A_at, alpha_hat, threshold, *, max_pieces=MAX_PIECES) -> dict:
         mids = [0.5 * (a + b) for a, b in fails]
         bad = add(mids)
         todo = [p for (a, b), m in zip(fails, mids) for p in ((a, m), (m, b))]
-    return out(f"not Hurwitz (with the decay rate asked) at s = {bad:.6g}", False, (bad, bad))
+    return out("a breakpoint is not Hurwitz with the decay rate asked", False, (bad, bad))
 
 
 def at_points(res, u) -> np.ndarray:

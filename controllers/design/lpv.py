@@ -367,5 +367,6 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
             "design_model": "envelope rail input (all axles at once) at the geometric-mean speed; W_d filters"
                             + ("" if washout_hz is None else f"; sensors washed out at {washout_hz:g} Hz"),
             "washout_hz": washout_hz, "lyapunov": lyap,
+            "vehicle": {"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary},
             "weights": W.to_dict()}
     return Design(sched, "scheduled", None, info, name=name or f"scheduled LPV ({lo / 0.3048:.0f}–{hi / 0.3048:.0f} ft/s)")

@@ -89,7 +89,7 @@ class Design:
         from pathlib import Path
 
         from ..io import save_controller
-        cfg = {} if self.problem is None else self.problem.config
+        cfg = self.problem.config if self.problem is not None else dict(self.info.get("vehicle") or {})
         K = self.controller
         if getattr(K, "scheduled", False):
             from .schedule import SCHEDULE_RULE

@@ -70,6 +70,16 @@ def test_scheduled_controller_follows_its_vertices(tmp_path, sched_lmo):
         assert np.allclose(np.asarray(getattr(S(V), m)), want, rtol=1e-12, atol=0)
 
 
+def test_scheduled_design_save_writes_its_vehicle_and_vertices(tmp_path, sched_lmo):
+    """Design.save: vertex1 is the low speed (θ = 1/V_lo), each file names its vehicle."""
+    files = sched_lmo.save(tmp_path / "s.mat")
+    K1, K2 = (load_controller(f) for f in files)
+    lo, hi = sched_lmo.controller.speed_range_m_s
+    assert K1.meta["theta"][0] == pytest.approx(1 / lo, rel=1e-15) and K2.meta["theta"][0] == pytest.approx(1 / hi)
+    for K in (K1, K2):
+        assert (K.meta["carbody"], K.meta["truck"], K.meta["yaw_secondary"]) == ("lmo", "rc", "parallel")
+
+
 def test_scheduled_closed_loop_is_certified_and_stable(baseline, sched_lmo):
     fam = dict(params=baseline, carbody="lmo")
     own = synthesis_certificate(fam, sched_lmo)

@@ -4,6 +4,8 @@ Each verdict is compared with something the piecewise code does not compute: the
 loop's eigenvalues assembled afresh at speeds uniform in V, a sampled λmax of the Lyapunov
 inequality inside every piece (the bound must lie above it), and a matrix family with a
 known unstable band between stable vertices."""
+import re as re_
+
 import numpy as np
 import pytest
 import scipy.io
@@ -61,7 +63,7 @@ def test_unstable_band_between_stable_vertices_is_refused():
     [[−1, 5], [5, −1]] has eigenvalue 4.  No P can exist; the bisection must say so."""
     A0 = np.array([[-1.0, 10.0], [0.0, -1.0]])
     res = piecewise.solve(_family(A0, A0.T), 0.0, 1e-9)
-    assert res["P"] is None and "not Hurwitz" in res["status"]
+    assert res["P"] is None and "not Hurwitz" in res["status"] and res["worst_piece"][0] == res["worst_piece"][1]
 
 
 def test_narrow_unstable_band_off_the_dyadic_breakpoints_is_refused():
@@ -101,12 +103,17 @@ def test_rpb_scheduled_controller_is_certified_where_the_dense_grid_is_stable(ba
 
 
 def test_unstable_band_missed_by_a_sparse_grid_is_still_refused(baseline):
-    """ε = (1,1,1) on the RPB is unstable between 96 and 237 ft/s; a 3-point θ grid
-    (50, 86, 300 ft/s) misses the band, so the verdict rests on the piecewise form alone."""
+    """ε = (1,1,1) on the RPB is unstable between 96 and 237 ft/s; over 20–470 ft/s a
+    3-level grid (20, 38.4 and 470 ft/s uniform in θ, 245 ft/s uniform in V) misses the
+    band, so the verdict rests on the piecewise form alone."""
     fam = dict(params=baseline, carbody="rpb", eps=(1.0, 1.0, 1.0))
-    c = certify(fam, speed_range=("50 ft/s", "300 ft/s"), lyapunov="piecewise", n_grid=3)
-    assert c.grid["max_real_pole_1_s"] < 0                   # the sparse grid saw nothing
-    assert not c.certified and "not Hurwitz" in " ".join(c.reasons)
+    c = certify(fam, speed_range=("20 ft/s", "470 ft/s"), lyapunov="piecewise", n_grid=3)
+    assert c.grid["n_points"] == 4 and c.grid["max_real_pole_1_s"] < 0      # the sparse grid saw nothing
+    why = " ".join(c.reasons)
+    assert not c.certified and "between the dense grid's points" in why
+    # the counter-example it names lies in the unstable band, with a positive real part
+    ft_s, re = re_.search(r"\(([\d.]+) ft/s\).*max Re λ = ([-\d.e+]+) 1/s", why).groups()
+    assert 96 < float(ft_s) < 237 and float(re) > 0
     assert dense(fam, (100 * FT, 230 * FT), n=50)[0] > 0
 
 
