@@ -8,6 +8,7 @@ from plants import ModelError
 from plants.units import FT
 
 from .certify import THRESHOLD, Certificate, certify
+from .lpv import speed_interval
 
 _QUANTITIES = {"damping": "ζ", "decay_rate": "α"}
 
@@ -51,12 +52,16 @@ class CertifiedBound:
         out = (f"{head}the largest certified {sym} over {span} is {self.value:.4g}{unit} (bisection "
                f"bracket {self.bracket[0]:.4g}–{self.bracket[1]:.4g}{unit}; the dense eigenvalue grid "
                f"bounds it by {self.grid_bound:.4g}{unit}; {self.certificate.lyapunov} P).")
+        if self.value == 0.0 and self.quantity == "damping":
+            out += (" No damping cone ζ > 0 is certified: the cone needs the SDP forms (common or affine P), "
+                    + ("which already failed on the half-plane ζ = 0." if self.certificate.lyapunov == "piecewise"
+                       else "which did not pass at the smallest ζ tried."))
         return (out[0].upper() if out[0].isascii() else out[0]) + out[1:]
 
 
 def largest_certified(family, controller=None, speed_range=None, *, quantity="damping", steps=8,
                       decay_rate=0.0, damping=None, lyapunov="auto", solver="CLARABEL",
-                      threshold=THRESHOLD, params_box=None, n_grid=200) -> CertifiedBound:
+                      threshold=THRESHOLD, params_box=None, n_grid=200, base=None) -> CertifiedBound:
     """Bisect on ``quantity`` ('damping' ζ or 'decay_rate' α, 1/s) for the largest value
     :func:`workbench.certify.certify` certifies, the other region parameter held at its
     given value.
@@ -64,7 +69,9 @@ def largest_certified(family, controller=None, speed_range=None, *, quantity="da
     The search interval is [0, grid bound]: the dense eigenvalue grid's min ζ (or −max Re λ)
     is an upper bound no certificate can pass.  ``steps`` bisection steps halve it each;
     the region is monotone in ζ and α (a larger value asks a smaller region), so the
-    bracket [certified, failed] is honest.  Other arguments as for ``certify``.
+    bracket [certified, failed] is honest.  ``base``: the certificate at 0 already computed
+    by the caller with the same arguments (``certify`` of the half-plane), reused instead of
+    solved again.  Other arguments as for ``certify``.
     """
     if quantity not in _QUANTITIES:
         raise ModelError(f"quantity = {quantity!r}: expected one of {list(_QUANTITIES)}")
@@ -75,13 +82,23 @@ def largest_certified(family, controller=None, speed_range=None, *, quantity="da
     def run(x):
         region = {"decay_rate": decay_rate, "damping": damping}
         region[quantity] = x
+        if quantity == "damping" and x == 0.0:      # the cone at ζ = 0 is the half-plane: the plain
+            region["damping"] = None                 # Lyapunov LMI (and the piecewise form) apply
         return certify(family, controller, speed_range, **region, **opts)
 
-    base = run(0.0)
+    if base is not None:
+        want = (float(decay_rate), None) if quantity == "damping" else (0.0, damping)
+        if (base.decay_rate_1_s, base.damping) != want or base.speed_range_m_s != speed_interval(speed_range):
+            raise ModelError(f"base: expected the certificate of the same closed loop and speed range at the "
+                             f"bisection's start ({quantity} = 0)")
+    base = run(0.0) if base is None else base
     g = base.grid
     bound = g["min_damping"] if quantity == "damping" else -g["max_real_pole_1_s"]
     if not base.certified:
         return CertifiedBound(quantity, base.speed_range_m_s, None, (0.0, 0.0), bound, base, 1)
+    if base.lyapunov == "piecewise" and quantity == "damping":
+        # the SDP forms already failed on the half-plane; a cone ζ > 0 is a smaller region
+        return CertifiedBound(quantity, base.speed_range_m_s, 0.0, (0.0, bound), bound, base, 1)
     # a damping ratio must stay below 1 for the cone (real poles have ζ = 1)
     lo, hi, best, n = 0.0, (min(bound, 1.0 - 1e-9) if quantity == "damping" else bound), base, 1
     for _ in range(steps):

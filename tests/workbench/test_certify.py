@@ -167,6 +167,19 @@ def test_largest_certified_damping_is_below_and_close_to_the_grid(baseline):
     assert "LMI infeasible at the requested ζ = 0.03" in b.text(requested=0.03)
 
 
+def test_largest_certified_reuses_the_callers_half_plane_certificate(baseline):
+    fam = dict(params=baseline)
+    c = certify(fam, speed_range=(5.0, 80.0))
+    a = largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3)
+    b = largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3, base=c)
+    assert (a.value, a.bracket, a.n_solves) == (b.value, b.bracket, b.n_solves)
+    with pytest.raises(ModelError, match="base: expected the certificate"):     # another region
+        largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3,
+                          base=certify(fam, speed_range=(5.0, 80.0), decay_rate=0.01))
+    with pytest.raises(ModelError, match="same closed loop and speed range"):
+        largest_certified(fam, speed_range=(5.0, 70.0), quantity="damping", steps=3, base=c)
+
+
 def test_scheduled_controller_on_displacement_and_rate_is_affine_and_certified(baseline):
     K1 = gains_controller(relative_steering(baseline, (1, 1, 0)), "lmo", name="k")
     K2 = gains_controller(relative_steering(baseline, (2, 0.5, 0)), "lmo", name="k")

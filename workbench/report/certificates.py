@@ -34,7 +34,7 @@ def certificates(study) -> list:
         whole = d.synthesis is not None and d.synthesis.method in WHOLE_RANGE
         bound = rob = own = None
         if whole:
-            bound = largest_certified(d.family, speed_range=(lo, hi), quantity="damping", steps=6)
+            bound = largest_certified(d.family, speed_range=(lo, hi), quantity="damping", steps=6, base=cert)
             rob = robustness(d.family, speeds=list(study.speeds), spread=_spread(d.family["params"]),
                              n_samples=study.robustness_samples, seed=0)
         if d.synthesis is not None and d.synthesis.method == "scheduled":
