@@ -79,7 +79,7 @@ class VehicleParams:
                 )
             object.__setattr__(self, fld.name, value)
         from .plausibility import warn_implausible
-        warn_implausible(self)
+        warn_implausible(self, field_units())
 
     # -- convenience ----------------------------------------------------------------
     def replace(self, **changes) -> "VehicleParams":

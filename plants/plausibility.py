@@ -19,20 +19,24 @@ from .errors import PlausibilityWarning
 FACTOR = 1e3
 
 
-@lru_cache(maxsize=1)
-def reference_values() -> dict:
-    """Field name -> the thesis's value in SI (see the module docstring)."""
-    from .params import field_units
-    from .presets import B_B_EXAMPLE, K_L_RIW, TABLE_3_5
+@lru_cache(maxsize=4)
+def _reference(units: tuple) -> dict:
+    from .thesis_values import B_B_EXAMPLE, K_L_RIW, TABLE_3_5
     from .units import to_si
     table = {**TABLE_3_5, "K_L": K_L_RIW, "B_b": B_B_EXAMPLE}
-    units = field_units()
+    units = dict(units)
     return {name: to_si(value, units[name], name) for name, value in table.items()}
 
 
-def plausible_range(name: str) -> tuple[float, float]:
+def reference_values(units: dict) -> dict:
+    """Field name -> the thesis's value in SI (see the module docstring), ``units`` the
+    fields' SI units (:func:`plants.params.field_units`)."""
+    return _reference(tuple(sorted(units.items())))
+
+
+def plausible_range(name: str, units: dict) -> tuple[float, float]:
     """(low, high) in SI of the field ``name``: the thesis value ÷/× :data:`FACTOR`."""
-    ref = reference_values()[name]
+    ref = reference_values(units)[name]
     return ref / FACTOR, ref * FACTOR
 
 
@@ -44,16 +48,14 @@ def _outside_level() -> int:
     return level
 
 
-def warn_implausible(params) -> list[str]:
+def warn_implausible(params, units: dict) -> list[str]:
     """Warn (:class:`PlausibilityWarning`) for each nonzero field of ``params`` outside its
-    plausible range; returns the messages."""
-    from .params import field_units
-    units = field_units()
+    plausible range (``units``: each field's SI unit); returns the messages."""
     out = []
     for name, value in params.to_dict().items():
         if value is None or value == 0.0:
             continue
-        lo, hi = plausible_range(name)
+        lo, hi = plausible_range(name, units)
         if not lo <= value <= hi:
             unit = units[name] or "dimensionless"
             out.append(f"{name} = {value:.4g} {unit} is outside rail practice ({lo:.3g} … {hi:.3g} "
