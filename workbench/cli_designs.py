@@ -33,23 +33,18 @@ def _design_lines(d) -> list:
 
 
 def _certificates(d, study, lines) -> dict:
-    """A whole-range design's certificates over the study's ``certify_range``: the vertex
-    LMIs (:func:`workbench.certify`, re-checked in numpy and on a dense grid) and, for a
-    scheduled design, the synthesis's own Lyapunov matrix re-checked on the vehicle model."""
-    from plants import ModelError
-
-    from .certify import certify
-    from .scheduling import synthesis_certificate
+    """A whole-range design's certificates over the study's ``certify_range``
+    (:func:`workbench.report.certificates.design_certificates`), said and as data."""
+    from .report.certificates import design_certificates
+    c, why, own = design_certificates(d, study.certify_range)
     out = {}
-    try:
-        c = certify(d.family, speed_range=study.certify_range)
+    if c is None:
+        lines.append(f"  certificate: not attempted over certify_range: {why}")
+        out["vertex_lmi"] = {"certified": False, "reason": why}
+    else:
         lines.append(f"  certificate: {c.text()}")
         out["vertex_lmi"] = c.to_dict()
-    except ModelError as exc:          # e.g. a schedule narrower than certify_range: not affine there
-        lines.append(f"  certificate: not attempted over certify_range: {exc}")
-        out["vertex_lmi"] = {"certified": False, "reason": str(exc)}
-    if d.synthesis.method == "scheduled":
-        own = synthesis_certificate(d.family, d.synthesis)
+    if own is not None:
         lines.append(f"  synthesis certificate: {own['text']}")
         out["synthesis"] = own
     return out

@@ -4,6 +4,7 @@ grid, :func:`workbench.certify`), the largest certified damping for the whole-ra
 designs, and a Monte-Carlo robustness check of those over parameter spreads."""
 from __future__ import annotations
 
+from plants import ModelError
 from plants.units import FT, MPH
 
 from ..certified_bound import largest_certified
@@ -23,6 +24,20 @@ def _spread(p):
     return {k: (a * getattr(p, k), b * getattr(p, k)) for k, (a, b) in SPREAD.items() if getattr(p, k) > 0}
 
 
+def design_certificates(d, speed_range):
+    """A design's certificates over ``speed_range``: (:func:`workbench.certify`'s
+    Certificate, or None with the reason it could not be attempted, and for a scheduled
+    design the synthesis's own Lyapunov matrix re-checked on the vehicle model, else None).
+    The one path of the report and of ``railwb design``."""
+    try:
+        cert, why = certify(d.family, speed_range=speed_range), None
+    except ModelError as exc:          # e.g. a schedule narrower than the range: not affine there
+        cert, why = None, str(exc)
+    own = (synthesis_certificate(d.family, d.synthesis)
+           if d.synthesis is not None and d.synthesis.method == "scheduled" else None)
+    return cert, why, own
+
+
 def certificates(study) -> list:
     """(design name, Certificate, CertifiedBound or None, RobustnessResult or None) per design."""
     lo, hi = study.certify_range
@@ -30,15 +45,15 @@ def certificates(study) -> list:
     for d in study.designs:
         if d.bound:
             continue
-        cert = certify(d.family, speed_range=(lo, hi))
+        cert, why, own = design_certificates(d, (lo, hi))
+        if cert is None:
+            raise ModelError(f"design {d.name!r}: no certificate over the certification range: {why}")
         whole = d.synthesis is not None and d.synthesis.method in WHOLE_RANGE
-        bound = rob = own = None
+        bound = rob = None
         if whole:
             bound = largest_certified(d.family, speed_range=(lo, hi), quantity="damping", steps=6, base=cert)
             rob = robustness(d.family, speeds=list(study.speeds), spread=_spread(d.family["params"]),
                              n_samples=study.robustness_samples, seed=0)
-        if d.synthesis is not None and d.synthesis.method == "scheduled":
-            own = synthesis_certificate(d.family, d.synthesis)
         out.append((d.name, cert, bound, rob, own))
     return out
 
