@@ -55,6 +55,9 @@ def synthesis_certificate(family, design, *, threshold=1e-9, n_grid=200) -> dict
     where P_SI = D⁻¹P_sD⁻¹ is merely worse conditioned)."""
     sched = getattr(design, "controller", design)
     lyap = design.info.get("lyapunov")
+    if design.info.get("trim", 1.0) != 1.0:
+        raise ModelError(f"this scheduled design is trimmed (output × {design.info['trim']:g}): the synthesis's "
+                         "Lyapunov matrix is for the untrimmed controller; certify it with workbench.certify")
     if lyap is None:
         raise ModelError("this scheduled design carries no synthesis Lyapunov matrix")
     P = np.asarray(lyap["P_scaled"], float)

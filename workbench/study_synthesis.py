@@ -25,7 +25,7 @@ METHOD_KEYS = {
     "hinf": ("method", "gamma_tol", "time_limit_s", "reduce"),
     "file": ("file",),
     "fixed": ("sensors", "washout_hz", "rolloff_hz", "lead", "tune_range", "design_speeds", "zeta_min"),
-    "scheduled": ("sensors", "schedule_range"),
+    "scheduled": ("sensors", "schedule_range", "trim"),
 }
 
 
@@ -89,11 +89,12 @@ def _parse_fixed(c, where, path, base_dir):
     values = {}
     if "sensors" in c:
         values["sensors"] = _names(c, "sensors", where, path)
-    for key in ("washout_hz", "rolloff_hz", "zeta_min"):
+    for key in ("washout_hz", "rolloff_hz", "zeta_min", "trim"):
         if key in c:
             v = c[key]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
-                raise _err(where, f"{path}.{key}", f"expected a number > 0, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or (key == "trim" and v > 1):
+                raise _err(where, f"{path}.{key}",
+                           f"expected a number {'in (0, 1]' if key == 'trim' else '> 0'}, got {v!r}")
             values[key] = float(v)
     if "lead" in c:
         if not isinstance(c["lead"], bool):
@@ -143,7 +144,7 @@ def synthesise(kind, values, family, default_speed):
         d = dz.fixed_structured(family["params"], family["carbody"], family["truck"], family["yaw_secondary"], **opts)
         return d, d.name
     if kind == "scheduled":
-        opts = {k: values[k] for k in ("sensors", "noise", "weights") if k in values}
+        opts = {k: values[k] for k in ("sensors", "noise", "weights", "trim") if k in values}
         if "schedule_range" in values:
             opts["speed_range"] = values["schedule_range"]
         d = dz.scheduled(family["params"], family["carbody"], family["truck"], family["yaw_secondary"], **opts)

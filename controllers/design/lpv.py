@@ -202,12 +202,19 @@ def _closed_loop_lyapunov(vertices, X, Y, M, N, B2s, C2s, sc, n_plant, n_wd):
 
 def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, speed_range=("10 ft/s", "600 ft/s"),
               sensors=None, noise=None, weights=None, roughness=None, washout_hz=0.05, solver="CLARABEL",
-              gamma_start=50.0, gamma_tol=0.1, name=None) -> Design:
+              gamma_start=50.0, gamma_tol=0.1, trim=1.0, name=None) -> Design:
     """Speed-scheduled LPV controller over ``speed_range`` (see module docstring); returns a
     :class:`Design` whose ``.controller`` is a :class:`ScheduledController`
     (``controller(speed)`` → ``control.StateSpace``; the vertex controllers in
     ``controller.vertices``).  ``info`` records γ, the solver status and the numpy re-check
-    of every vertex LMI with the solved variables."""
+    of every vertex LMI with the solved variables.
+
+    ``trim`` (0 < k ≤ 1): the implemented controller is the synthesised one with its output
+    scaled by k (C, D × k at both vertices, still affine in θ).  The γ bound and the
+    synthesis's Lyapunov matrix are for k = 1 only (``info['lyapunov']`` is then left out);
+    certify the trimmed controller with :func:`workbench.certify`.  The LPV optimum bounds
+    the worst case over the whole schedule and can be over-aggressive at the speeds that
+    matter; a trim trades that bound for margins and control power there."""
     lo, hi = opt.speed_pair(speed_range, "speed_range")
     if carbody not in ("lmo", "rpb"):
         raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
@@ -223,6 +230,7 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
     washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
     gamma_start = opt.number(gamma_start, "gamma_start", lo=0)
     gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+    trim = opt.number(trim, "trim", lo=0, hi=1, hi_open=False)
     import cvxpy as cp
     if solver not in cp.installed_solvers():
         raise ModelError(f"solver = {solver!r}: not an installed cvxpy solver ({', '.join(cp.installed_solvers())})")
@@ -342,7 +350,7 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
         cert_vertices.append((A, Ak, Bk, Ck))
         # undo the scalings: time (w0), sensors (y_ref), actuators (u_ref); the controller's
         # own state coordinates need none
-        Ak_si, Bk_si, Ck_si = w0 * Ak, r * Bk / y_ref[None, :], r * u_ref[:, None] * Ck
+        Ak_si, Bk_si, Ck_si = w0 * Ak, r * Bk / y_ref[None, :], trim * r * u_ref[:, None] * Ck
         if washout_hz is None:
             K = ct.ss(Ak_si, Bk_si, Ck_si, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=states,
                       name="scheduled")
@@ -366,7 +374,9 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
             "theta_vertices_s_per_m": [1.0 / hi, 1.0 / lo], "sensors": sens, "performance": znames,
             "design_model": "envelope rail input (all axles at once) at the geometric-mean speed; W_d filters"
                             + ("" if washout_hz is None else f"; sensors washed out at {washout_hz:g} Hz"),
-            "washout_hz": washout_hz, "lyapunov": lyap,
+            "washout_hz": washout_hz, "trim": trim,
             "vehicle": {"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary},
             "weights": W.to_dict()}
+    if trim == 1.0:                      # the synthesis's closed-loop Lyapunov matrix holds
+        info["lyapunov"] = lyap
     return Design(sched, "scheduled", None, info, name=name or f"scheduled LPV ({lo / 0.3048:.0f}–{hi / 0.3048:.0f} ft/s)")

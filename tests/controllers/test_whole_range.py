@@ -80,6 +80,27 @@ def test_scheduled_design_save_writes_its_vehicle_and_vertices(tmp_path, sched_l
         assert (K.meta["carbody"], K.meta["truck"], K.meta["yaw_secondary"]) == ("lmo", "rc", "parallel")
 
 
+def test_trimmed_scheduled_controller_is_the_synthesised_one_scaled_and_certified_anew(baseline, sched_lmo):
+    """trim = 0.5: the same LMI solution (deterministic), vertex outputs halved (C, D × 0.5,
+    A and B equal to round-off); the synthesis's Lyapunov matrix is not claimed for it, and
+    workbench.certify proves it over the schedule where an independent dense grid agrees."""
+    trimmed = scheduled(baseline, "lmo", speed_range=("20 ft/s", "600 ft/s"), gamma_tol=0.5, trim=0.5)
+    for Kt, K in zip(trimmed.controller.vertices, sched_lmo.controller.vertices):
+        for m, k in (("A", 1.0), ("B", 1.0), ("C", 0.5), ("D", 0.5)):
+            want = k * np.asarray(getattr(K, m))
+            assert np.allclose(np.asarray(getattr(Kt, m)), want, rtol=1e-9, atol=1e-12 * np.abs(want).max())
+    assert trimmed.info["trim"] == 0.5 and "lyapunov" not in trimmed.info
+    fam = dict(params=baseline, carbody="lmo")
+    with pytest.raises(ValueError, match="trimmed"):
+        synthesis_certificate(fam, trimmed)
+    lo, hi = trimmed.controller.speed_range_m_s
+    c = workbench.certify(fam, trimmed.controller, (lo, hi))
+    V = np.linspace(lo, hi, 500)
+    assert c.certified and np.linalg.eigvals(system_matrices(fam, trimmed.controller, V)).real.max() < 0
+    with pytest.raises(ValueError, match=r"trim = 1.5"):
+        scheduled(baseline, "lmo", trim=1.5)
+
+
 def test_scheduled_closed_loop_is_certified_and_stable(baseline, sched_lmo):
     fam = dict(params=baseline, carbody="lmo")
     own = synthesis_certificate(fam, sched_lmo)

@@ -33,8 +33,9 @@ def design_certificates(d, speed_range):
         cert, why = certify(d.family, speed_range=speed_range), None
     except ModelError as exc:          # e.g. a schedule narrower than the range: not affine there
         cert, why = None, str(exc)
-    own = (synthesis_certificate(d.family, d.synthesis)
-           if d.synthesis is not None and d.synthesis.method == "scheduled" else None)
+    own = (synthesis_certificate(d.family, d.synthesis)      # (a trimmed controller has none)
+           if d.synthesis is not None and d.synthesis.method == "scheduled"
+           and d.synthesis.info.get("trim", 1.0) == 1.0 else None)
     return cert, why, own
 
 
