@@ -70,6 +70,10 @@ class Design:
         if "gamma" in i and "lmi_recheck_vertex_max_eig_relative" in i:
             out.append(f"LPV γ = {g(i['gamma'], 4)}; vertex LMIs re-checked in numpy (largest eigenvalue "
                        f"{g(max(i['lmi_recheck_vertex_max_eig_relative']), 3)}, relative)")
+            if i.get("trim", 1.0) != 1.0:
+                out.append(f"implemented output trimmed × {i['trim']:g}: γ and the synthesis's Lyapunov matrix "
+                           "are for the untrimmed law and are not claimed for this one (its certificate is "
+                           "workbench.certify's)")
         if i.get("note"):
             out.append(i["note"])
         return out

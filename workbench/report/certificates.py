@@ -69,6 +69,8 @@ def certificates_md(items, study) -> list:
           "every LMI re-checked in numpy "
           "(smallest eigenvalue margin, threshold 1e-9 relative) and the closed loop checked on a dense "
           "eigenvalue grid. 'NOT certified' says why.", ""]
+    trims = {d.name: d.synthesis.info.get("trim", 1.0) for d in study.designs
+             if d.synthesis is not None and d.synthesis.method == "scheduled"}
     rows = []
     for name, c, b, _, own in items:
         g = c.grid
@@ -82,8 +84,11 @@ def certificates_md(items, study) -> list:
                      "grid max Re λ [1/s]", "grid min ζ", "largest certified ζ"], rows))
     md.append("")
     for name, c, b, _, own in items:
+        trim = trims.get(name, 1.0)
         md.append(f"- {name}: {c.text()}" + ("" if b is None else f" {b.text()}")
-                  + ("" if own is None else f" Synthesis certificate: {own['text']}."))
+                  + ("" if own is None else f" Synthesis certificate: {own['text']}.")
+                  + ("" if trim == 1.0 else f" No synthesis certificate: the implemented law is the synthesised "
+                     f"one with its output × {trim:g}, and the synthesis's Lyapunov matrix is for the untrimmed law."))
     md.append("")
     robust = [(n, r) for n, _, _, r, _ in items if r is not None]
     if robust:
