@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from dense_grid import FT, dense
 
-import plants
 from controllers import gains_controller, relative_steering, steering_scale
 from controllers.design import ScheduledController
 from plants import ModelError
@@ -167,12 +166,17 @@ def test_largest_certified_damping_is_below_and_close_to_the_grid(baseline):
     assert "LMI infeasible at the requested ζ = 0.03" in b.text(requested=0.03)
 
 
-def test_largest_certified_reuses_the_callers_half_plane_certificate(baseline):
+def test_largest_certified_reuses_the_callers_half_plane_certificate(baseline, monkeypatch):
     fam = dict(params=baseline)
     c = certify(fam, speed_range=(5.0, 80.0))
     a = largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3)
+    import workbench.certified_bound as cb
+    calls, real = [], cb.certify
+    monkeypatch.setattr(cb, "certify", lambda *x, **k: calls.append(k) or real(*x, **k))
     b = largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3, base=c)
     assert (a.value, a.bracket, a.n_solves) == (b.value, b.bracket, b.n_solves)
+    assert len(calls) == 3 and all(k["damping"] > 0 for k in calls)     # the half-plane is not solved again
+    monkeypatch.undo()
     with pytest.raises(ModelError, match="base: expected the certificate"):     # another region
         largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3,
                           base=certify(fam, speed_range=(5.0, 80.0), decay_rate=0.01))

@@ -16,6 +16,7 @@ from controllers.io import load_controller
 from plants import ModelError
 from plants.realization import system_matrix
 from workbench import as_model, piecewise
+from workbench.certified_bound import largest_certified
 from workbench.certify import certify
 
 SAVED = "reports/designs/controllers/whole-range-scheduled-rpb-vertex{}.mat"
@@ -29,17 +30,22 @@ def _family(A0, A1):
     return at
 
 
+def _random_segment(margin, n=6):
+    """A(s) between two random matrices shifted so that max Re λ = −margin at each end."""
+    rng = np.random.default_rng(3)
+    A0 = -np.eye(n) + 0.8 * rng.standard_normal((n, n))
+    A0 -= (np.linalg.eigvals(A0).real.max() + margin) * np.eye(n)
+    A1 = A0 + 1.5 * rng.standard_normal((n, n))
+    A1 -= (np.linalg.eigvals(A1).real.max() + margin) * np.eye(n)
+    return _family(A0, A1)
+
+
 def test_bound_of_every_piece_lies_above_the_sampled_inequality():
     """A stable segment whose vertices need different P: every piece's stated bound must
     dominate λmax(A(t)ᵀP(t) + P(t)A(t)) sampled at 41 points inside it (relative to the
     same scale), and the breakpoints satisfy the Lyapunov equation (L = −I)."""
-    rng = np.random.default_rng(3)
     n = 6
-    A0 = -np.eye(n) + 0.8 * rng.standard_normal((n, n))
-    A0 -= (np.linalg.eigvals(A0).real.max() + 0.3) * np.eye(n)
-    A1 = A0 + 1.5 * rng.standard_normal((n, n))
-    A1 -= (np.linalg.eigvals(A1).real.max() + 0.3) * np.eye(n)
-    at = _family(A0, A1)
+    at = _random_segment(0.3, n)
     S = np.linspace(0, 1, 4001)
     assert np.linalg.eigvals(at(S)).real.max() < 0           # stable on the whole segment
     res = piecewise.solve(at, 0.0, 1e-9)
@@ -56,6 +62,73 @@ def test_bound_of_every_piece_lies_above_the_sampled_inequality():
                         for j, x in ((k, s[k]), (k + 1, s[k + 1])))
         sampled = -np.linalg.eigvalsh(L)[:, -1].max() / scale
         assert sampled >= res["margins"]["bound:lyapunov"] * (1 - 1e-9)
+
+
+def test_bound_is_attained_at_the_worst_pieces_midpoint():
+    """L = −I at both breakpoints, so L(t) = −I − t(1−t)L₂ and the bound −1 + max(0, −λmin L₂)/4
+    is attained at t = ½: the stated bound equals the inequality at the worst piece's
+    midpoint (a looser or an unsound constant in place of 1/4 changes it)."""
+    at = _random_segment(0.3)
+    res = piecewise.solve(at, 0.0, 1e-9)
+    a, b = res["worst_piece"]
+    m = np.array([0.5 * (a + b)])
+    A, Pm = at(m)[0], piecewise.at_points(res, m)[0]
+    i, j = (list(res["s"]).index(x) for x in (a, b))
+    scale = 2 * max(np.linalg.norm(at([x])[0], 2) * np.linalg.norm(res["P"][k], 2) for k, x in ((i, a), (j, b)))
+    assert -np.linalg.eigvalsh(A.T @ Pm + Pm @ A)[-1] / scale == pytest.approx(res["margins"]["bound:lyapunov"],
+                                                                              rel=1e-6)
+
+
+def test_decay_rate_shifts_the_lyapunov_equation():
+    """With α̂ = 0.2 every breakpoint solves (A + α̂I)ᵀP + P(A + α̂I) = −I (Re λ ≤ −0.5 here);
+    α̂ above the segment's decay (0.5 at its ends) is refused."""
+    at = _random_segment(0.5)
+    res = piecewise.solve(at, 0.2, 1e-9)
+    assert res["P"] is not None
+    for s, P in zip(res["s"], res["P"]):
+        A = at([s])[0] + 0.2 * np.eye(6)
+        np.testing.assert_allclose(A.T @ P + P @ A, -np.eye(6), atol=1e-9)
+    assert piecewise.solve(at, 0.55, 1e-9)["P"] is None
+
+
+def test_a_wrong_P_is_refused_by_the_dense_grid_recheck(baseline, monkeypatch):
+    """The pieces' bounds are computed inside the solve; the dense grid re-checks the P
+    handed back: the breakpoints' P in reverse order is not a certificate, and it says so."""
+    import importlib
+    certify_module = importlib.import_module("workbench.certify")
+    real = piecewise.solve
+
+    def reversed_p(*a, **k):
+        res = real(*a, **k)
+        res["P"] = res["P"][::-1].copy()
+        return res
+    fam = dict(params=baseline)
+    good = certify(fam, speed_range=(5.0, 80.0), lyapunov="piecewise")
+    assert good.certified and good.margins["grid:lyapunov"] >= good.threshold
+    monkeypatch.setattr(certify_module.piecewise, "solve", reversed_p)
+    bad = certify(fam, speed_range=(5.0, 80.0), lyapunov="piecewise")
+    assert not bad.certified and any("grid:lyapunov" in r for r in bad.reasons)
+
+
+def test_speeds_uniform_in_v_catch_a_band_the_theta_levels_miss(baseline):
+    """n_grid = 4 over 20–470 ft/s: the θ-uniform levels (470, 55, 29, 20 ft/s) miss the
+    96–237 ft/s band of ε = (1,1,1) on the RPB; the V-uniform 170 ft/s lies in it."""
+    c = certify(dict(params=baseline, carbody="rpb", eps=(1.0, 1.0, 1.0)), speed_range=("20 ft/s", "470 ft/s"),
+                n_grid=4)
+    assert c.status == "not attempted" and 96 < c.grid["max_real_at_speed_m_s"] / FT < 237
+    assert c.grid["max_real_pole_1_s"] > 0
+
+
+def test_piecewise_half_plane_gives_zero_damping_in_one_solve(baseline):
+    """largest_certified on the committed scheduled RPB law: the cone needs the SDP forms,
+    so a loop the piecewise form certifies reports ζ = 0 without bisecting."""
+    Ks = [(float(scipy.io.loadmat(SAVED.format(v))["theta"].squeeze()), load_controller(SAVED.format(v)))
+          for v in (1, 2)]
+    b = largest_certified(dict(params=baseline, carbody="rpb"), ScheduledController(Ks), ("10 ft/s", "600 ft/s"),
+                          quantity="damping", steps=2, lyapunov="piecewise")
+    assert b.value == 0.0 and b.n_solves == 1
+    assert b.certificate.lyapunov == "piecewise" and b.certificate.damping is None
+    assert "No damping cone ζ > 0 is certified" in b.text()
 
 
 def test_unstable_band_between_stable_vertices_is_refused():
