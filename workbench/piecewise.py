@@ -25,7 +25,6 @@ it does not bound the damping cone (the cone LMI is not a Lyapunov equation).
 """
 from __future__ import annotations
 
-import itertools
 import time
 
 import numpy as np
@@ -75,7 +74,7 @@ def solve(A_at, alpha_hat, threshold, *, max_pieces=MAX_PIECES) -> dict:
     margin α̂) or the pieces ran out (status says which).
     """
     start = time.perf_counter()
-    rec = {}
+    rec, passed = {}, {}                   # breakpoint records; (s_a, s_b) -> margin of a piece that held
 
     def add(points):
         points = [s for s in points if s not in rec]
@@ -95,18 +94,23 @@ def solve(A_at, alpha_hat, threshold, *, max_pieces=MAX_PIECES) -> dict:
                "s": np.array(s), "P": np.stack([rec[x]["P"] for x in s]) if ok else None,
                "worst_piece": worst, "margins": {}}
         if ok:
-            pieces = [_piece_margin(rec[a], rec[b]) for a, b in itertools.pairwise(s)]
-            j = int(np.argmin(pieces))
-            res["worst_piece"] = (s[j], s[j + 1])
+            worst_piece = min(passed, key=passed.get)
+            res["worst_piece"] = worst_piece
             res["margins"] = {"P": min(rec[x]["pmin"] for x in s),
                               "lyapunov@breakpoints": min(-rec[x]["lmax"] / rec[x]["scale"] for x in s),
-                              "bound:lyapunov": float(pieces[j])}
+                              "bound:lyapunov": float(passed[worst_piece])}
         return res
 
     bad = add([0.0, 1.0])
     todo = [(0.0, 1.0)]
     while bad is None:
-        fails = [(a, b) for a, b in todo if not _piece_margin(rec[a], rec[b]) >= threshold]
+        fails = []
+        for a, b in todo:
+            m = _piece_margin(rec[a], rec[b])
+            if m >= threshold:
+                passed[(a, b)] = m
+            else:
+                fails.append((a, b))
         if not fails:
             return out(f"every piece's bound ≥ {threshold:.0e}", True)
         if len(rec) + len(fails) - 1 > max_pieces:
