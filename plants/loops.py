@@ -22,6 +22,33 @@ from .lti import Response
 
 #: Real parts above this (1/s) count as unstable (as in workbench.stability).
 UNSTABLE = 1e-9
+#: A real-axis crossing with |L| below this fraction of the loop's peak gain is rounding of an
+#: exact zero (a wash-out's L(0) comes out as 1e-11…1e-19): it would need a gain change of
+#: 10⁹ (180 dB) to reach −1, so it sets no gain margin.
+ZERO_GAIN = 1e-9
+#: L(0) is undefined when A has an eigenvalue within this fraction of its spectral radius
+#: (rad/s, at least 1) of s = 0 — a pole at the origin, whatever cond(A) says.
+ORIGIN_POLE = 1e-9
+
+
+def dc_gain(A, B, C, D) -> float | None:
+    """L(0) = D − C A⁻¹ B of a SISO state space, or None where it does not exist.
+
+    Existence is decided from the eigenvalues of A near s = 0 (|λ| ≤ ``ORIGIN_POLE`` ·
+    max(1, max|λ|) is a pole at the origin) and the solve is accepted only with a small
+    backward residual ‖A x − B‖ ≤ 1e-9 (‖A‖‖x‖ + ‖B‖) — not from cond(A), which a badly
+    scaled but regular realisation (cond 6e13 with min |λ| = 1.6 1/s) exceeds.
+    """
+    A, B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (A, B, C, D))
+    if A.size == 0:
+        return float(D[0, 0])
+    lam = np.abs(np.linalg.eigvals(A))
+    if lam.min() <= ORIGIN_POLE * max(1.0, float(lam.max())):
+        return None
+    x = np.linalg.solve(A, B[:, :1])
+    if np.linalg.norm(A @ x - B[:, :1]) > 1e-9 * (np.linalg.norm(A) * np.linalg.norm(x) + np.linalg.norm(B[:, :1])):
+        return None
+    return float(D[0, 0] - (C[:1] @ x)[0, 0])
 
 
 @dataclass(frozen=True)
@@ -156,10 +183,14 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
         else:                       # a rounding-level sign flip, not a crossing
             continue
         cands.append((Lw(wc).real, wc))
-    if A.size == 0 or np.linalg.cond(A) < 1e13:
-        cands.append((float(Lw(0.0).real), 0.0))
+    dc = dc_gain(A, B, C, D)
+    if dc is not None:
+        cands.append((dc, 0.0))
     cands.append((d, math.inf))
-    gm = [(-1.0 / r, f) for r, f in cands if r < 0]
+    # a crossing at |L| below ZERO_GAIN of the loop's peak is a rounded exact zero (e.g. a
+    # wash-out's L(0)): no gain within a factor 1e9 reaches it, so it sets no margin
+    floor = ZERO_GAIN * max(float(np.abs(H).max(initial=0.0)), abs(d))
+    gm = [(-1.0 / r, f) for r, f in cands if r < -floor]
     up = [(g, f) for g, f in gm if g > 1]
     lo = [(g, f) for g, f in gm if g < 1]
     gmu = min(up) if up else (None, None)
@@ -188,7 +219,7 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
                             method="bounded", options={"xatol": 1e-10})
         if -r.fun > peak:
             peak, wpk = float(-r.fun), float(math.exp(r.x))
-    for h, f in ((complex(Lw(0.0)), 0.0), (complex(d), math.inf)):
+    for h, f in ((complex(math.nan if dc is None else dc), 0.0), (complex(d), math.inf)):
         if np.isfinite(h) and st(h) > peak:
             peak, wpk = float(st(h)), f
     alpha = 2.0 / peak

@@ -134,3 +134,73 @@ def test_bad_speed_and_actuator_are_named(baseline):
         workbench.loop_margins(fam, 40.0, "T_bc2")
     m = workbench.loop_margins(fam, "100 mph", "T_bc")
     assert m.speed_m_s == pytest.approx(44.704, rel=1e-12)
+
+
+def _similar(sys, seed, spread):
+    """The same transfer function in a badly scaled realisation T A T⁻¹ (T diagonal,
+    entries spread over 10^±spread, times a random orthogonal matrix)."""
+    rng = np.random.default_rng(seed)
+    n = sys.nstates
+    Q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    T = np.diag(np.logspace(-spread, spread, n)) @ Q
+    Ti = np.linalg.inv(T)
+    return ct.ss(T @ sys.A @ Ti, T @ sys.B, sys.C @ Ti, sys.D)
+
+
+def _gain_sweep_unstable(L, gains):
+    """Gains k at which 1 + k·L = 0 has a pole with Re > 0, from the closed-loop
+    eigenvalues of A − k B (1 + k D)⁻¹ C (independent of the margin code)."""
+    A, B, C, D = (np.asarray(m, float) for m in (L.A, L.B, L.C, L.D))
+    return [k for k in gains
+            if np.linalg.eigvals(A - k * B @ C / (1 + k * D[0, 0])).real.max() > 1e-9]
+
+
+def test_dc_crossing_found_in_a_badly_scaled_realisation():
+    """L(s) = c·(s+8)(s+20)/((s+1.6)(s+4)(s+25)) with L(0) = −0.55 (as the RPB H∞ loop at
+    T_bc1, 100 mph): a real crossing at ω = 0, so the upper gain margin is −1/L(0).  Realised with cond(A) ≈ 1e14
+    (smallest |λ| = 1.6 1/s: L(0) is well defined), the cond(A) < 1e13 rule missed it.
+    Checked against the gain at which the closed loop's eigenvalues cross (1e-6 relative)."""
+    L0 = ct.ss(ct.tf(np.polymul([1, 8], [1, 20]) * (-0.55 * 1.6 * 4 * 25 / (8 * 20)),
+                     np.polymul(np.polymul([1, 1.6], [1, 4]), [1, 25])))
+    L = _similar(L0, 1, 7)
+    assert np.linalg.cond(np.asarray(L.A)) > 1e13
+    dc = float(np.real(L0(0)))
+    assert dc == pytest.approx(-0.55, rel=1e-12)
+    m = workbench.margins.siso_margins(L)
+    assert m.gain_margin_upper_freq == 0.0
+    assert m.gain_margin_upper == pytest.approx(-1 / dc, rel=1e-9)
+    g = m.gain_margin_upper
+    assert not _gain_sweep_unstable(L, [g * (1 - 1e-6)]) and _gain_sweep_unstable(L, [g * (1 + 1e-6)])
+
+
+def test_a_rounded_zero_at_dc_or_infinity_sets_no_margin():
+    """A wash-out loop s/(s + 0.3) · 1/(s² + s + 1): closed loop s³ + 1.3s² + (1.3 + k)s + 0.3
+    is stable for every k > 0 (Routh), so there is no upper gain margin.  With rounding-level
+    values at ω = 0 and ω → ∞ (−1e-13, as a wash-out's L(0) comes out of a solve) the margin
+    must still be none, not a 260 dB 'margin' at the rounded zero; an eigenvalue sweep of
+    k over 1e-6…1e6 agrees that nothing destabilises."""
+    base = ct.ss(ct.tf([1, 0], [1, 0.3]) * ct.tf([1], [1, 1, 1]))
+    L = _similar(ct.ss(base.A, base.B, base.C, base.D - 1e-13), 2, 2)
+    m = workbench.margins.siso_margins(L)
+    assert m.closed_loop_stable
+    assert m.gain_margin_upper is None and m.gain_margin_lower is None
+    assert not _gain_sweep_unstable(L, np.logspace(-6, 6, 121))
+
+
+def test_phase_margin_sign_rotates_the_crossover_onto_minus_one(baseline):
+    """At the reported crossover ω_pm, L(jω)·e^{−j·PM·π/180} = −1 (PM signed: a lag > 0 is
+    the phase the loop can lose, a lead < 0 the phase it can gain).  The RPB ε = (1,0,0)
+    loop at T_bc2, 44.7 m/s, has a lead (about −30°); the RPB ε = (1,1,1) at T_bc1 and the
+    LMO ε = (1,0,0) loops check the other sign.  Tolerance 1e-9: the crossover is refined
+    to 1e-13 relative by Brent."""
+    cases = [(dict(carbody="rpb", eps=(1, 0, 0)), 44.7, "T_bc2", -1),
+             (dict(carbody="lmo", eps=(1, 0, 0)), 44.7, "T_bc", None),
+             (dict(carbody="lmo", eps=(1, 1, 1)), 44.7, "T_bc", None)]
+    for kw, V, act, sign in cases:
+        fam = dict(params=baseline, **kw)
+        m = workbench.loop_margins(fam, V, act)
+        L, _ = workbench.broken_loop(fam, V, act)
+        h = siso_response(L, [m.phase_margin_freq])[0]
+        assert abs(h * np.exp(-1j * np.radians(m.phase_margin_deg)) + 1) < 1e-9, (kw, m.phase_margin_deg)
+        if sign is not None:
+            assert np.sign(m.phase_margin_deg) == sign and m.phase_margin_deg == pytest.approx(-30.4, abs=0.1)
