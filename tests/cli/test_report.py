@@ -16,6 +16,7 @@ from workbench.cli import main
 from workbench.report import MARKER, ReportExistsError, ReportPathError, render, write_report
 from workbench.study import load_study
 from conftest import FT
+from gfm_tables import broken, table_after
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -48,15 +49,9 @@ def _links(md):
 
 
 def _table_after(md, heading):
-    """Rows (lists of cell strings) of the first table after the line ``heading``."""
-    lines = md[md.index(heading + "\n"):].splitlines()[1:]
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
-    rows = []
-    for ln in lines[start:]:
-        if not ln.startswith("|"):
-            break
-        rows.append([c.strip() for c in ln.strip("|").split("|")])
-    return rows[0], [r for r in rows[2:]]
+    """(header, body rows) of the first table after the line ``heading``, as a GFM parser
+    reads it (escaped pipes are one cell)."""
+    return table_after(md, heading)
 
 
 def _section(md, design):
@@ -94,6 +89,14 @@ def test_default_report_numbers_against_the_thesis(default_report):
     for rel in _links(md):
         data = (default_report / rel).read_bytes()
         assert data.startswith(PNG) and len(data) > 1000
+
+
+def test_default_report_tables_render(default_report):
+    """Every table of the default report parses as a GFM table, each row with its header's
+    cell count (a '|' in a cell such as 'min |PM| [deg]' is escaped)."""
+    md = (default_report / "report.md").read_text()
+    assert broken(md) == []
+    assert "min \\|PM\\| [deg]" in md
 
 
 def test_unstable_speed_shows_its_status_not_numbers(default_report):

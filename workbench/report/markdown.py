@@ -35,9 +35,18 @@ def slug(text: str) -> str:
     return "-".join(p for p in parts if p)
 
 
+def cell(c) -> str:
+    """One GFM table cell: ``|`` escaped (``\\|``, which GFM renders as ``|``, in code spans
+    too) so a cell such as ``min |PM| [deg]`` stays one column; line breaks become spaces."""
+    return str(c).replace("|", "\\|").replace("\n", " ")
+
+
 def table(header, rows) -> str:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    """A GFM table; every cell (header included) goes through :func:`cell`, the one place
+    the reports escape ``|``."""
+    line = lambda cells: "| " + " | ".join(cell(c) for c in cells) + " |"
+    out = [line(header), "|" + "---|" * len(header)]
+    out += [line(r) for r in rows]
     return "\n".join(out)
 
 
