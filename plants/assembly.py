@@ -20,7 +20,7 @@ import numpy as np
 
 from .control_law import GAIN_TERMS, gain_vector, GAIN_NAMES
 from .errors import ModelError, PlausibilityWarning
-from .model import Output, SecondOrderModel
+from .model import ACCELEROMETER_CURVE_READING, GYRO_CURVE_READING, Output, SecondOrderModel
 from .params import VehicleParams
 
 CARBODIES = ("lmo", "rpb")
@@ -213,7 +213,7 @@ def carbody_point_output(model_or_params, rho: float, *, carbody: str = "rpb",
     z = np.zeros(n)
     return Output(name or f"a_c@{rho:g}", "m/s**2",
                   f"carbody lateral acceleration at {rho:g}·L from the centre",
-                  z, z, a, np.zeros(n_rail), curving_bias=(0.0, 1.0))
+                  z, z, a, np.zeros(n_rail), curving_bias=ACCELEROMETER_CURVE_READING)
 
 
 def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
@@ -226,10 +226,10 @@ def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
 
     add("y_c", "m", "carbody lateral displacement at the centre", q=e("y_c"))
     add("a_c", "m/s**2", "carbody lateral acceleration at the centre (accelerometer)", a=e("y_c"),
-        bias=(0.0, 1.0))
+        bias=ACCELEROMETER_CURVE_READING)
     if carbody == "rpb":
         add("phi_c", "rad", "carbody yaw angle", q=e("phi_c"))
-        add("omega_c", "rad/s", "carbody yaw rate (gyro)", v=e("phi_c"), bias=(1.0, 0.0))
+        add("omega_c", "rad/s", "carbody yaw rate (gyro)", v=e("phi_c"), bias=GYRO_CURVE_READING)
         for s, rho in (("1", 1.0), ("2", -1.0)):
             o = carbody_point_output(p, rho, carbody="rpb", dofs=list(dofs), n_rail=nw,
                                      name=f"a_c{s}")
@@ -242,7 +242,7 @@ def _outputs(p, carbody, sfx, dofs, rail, sensors, e):
         where = "" if not s else (" (front truck)" if s == "1" else " (rear truck)")
         add(f"y_b{s}", "m", "truck lateral displacement" + where, q=sen["y_b"])
         add(f"phi_b{s}", "rad", "truck yaw angle" + where, q=sen["phi_b"])
-        add(f"omega_b{s}", "rad/s", "truck yaw rate (gyro)" + where, v=sen["phi_b"], bias=(1.0, 0.0))
+        add(f"omega_b{s}", "rad/s", "truck yaw rate (gyro)" + where, v=sen["phi_b"], bias=GYRO_CURVE_READING)
         w = zw.copy()
         w[[2 * j, 2 * j + 1]] = -0.5
         add(f"te{s}", "m", "tracking error: truck centre minus mean rail under its axles (Eq. 4.4.3)"

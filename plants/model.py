@@ -16,15 +16,34 @@ import numpy as np
 from .errors import ModelError
 
 
+#: Curve reading (c1, c2) of a yaw-rate gyro, positive in the sense of φ (see ``Output``).
+GYRO_CURVE_READING = (-1.0, 0.0)
+#: Curve reading (c1, c2) of a lateral accelerometer, positive along y (see ``Output``).
+ACCELEROMETER_CURVE_READING = (0.0, -1.0)
+
+
 @dataclass(frozen=True)
 class Output:
     """A named output y = q_row·q + v_row·q̇ + a_row·q̈ + w_row·w (SI unit ``unit``).
 
     ``curving_bias = (c1, c2)``: what an *absolute* sensor reads in a steady curve of
-    radius R beyond its row, (c1·V + c2·V²)/R — a yaw-rate gyro reads the turning rate
-    V/R (c1 = 1), a carbody accelerometer the centripetal V²/R (c2 = 1).  Relative
-    sensors read no such bias (their geometric offsets on a curved track come from their
-    rows, see :func:`workbench.curving.curving_loads`).
+    radius R beyond its row, (c1·V + c2·V²)/R.  The model's coordinates are relative to
+    the track under each body, y outward (the centrifugal load is +m·V²/R on y) and yaw φ
+    positive when the heading turns toward +y; a relative sensor at a truck x ahead of
+    the carbody centre sees the curved track as r·q − x/R in yaw, so the track's heading
+    there is ψ(x) = −x/R: the curve's centre lies on the −y side (Ch. 10).  Hence
+
+    * a yaw-rate gyro reads the absolute turning rate φ̇ + dψ/dt, and a body that follows
+      the track at speed V turns at dψ/dt = dψ/dx · V = **−V/R** (``GYRO_CURVE_READING``,
+      c1 = −1);
+    * a lateral accelerometer on level track reads the specific force along y, the
+      absolute lateral acceleration ÿ + a_track, where the track frame's centripetal
+      acceleration points to the centre: a_track = **−V²/R** (inward;
+      ``ACCELEROMETER_CURVE_READING``, c2 = −1).  The same −V²/R is why the relative
+      equations carry +m·V²/R: m(ÿ + a_track) = F gives m ÿ = F + m V²/R.
+
+    Relative sensors read no such bias (their geometric offsets on a curved track come
+    from their rows, see :func:`workbench.curving.curving_loads`).
     """
 
     name: str

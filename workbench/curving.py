@@ -78,7 +78,8 @@ def _controller_curving_loads(model, V, R, offsets):
     """Loads from controllers closed by :func:`plants.feedback.close`: their sensors read
     the relative offsets of the curved track (−S_q·offset; the static D_k part of that is
     already in U0 above, so only the controller's own states get it here) and absolute
-    sensors read the curve itself — gyros V/R, accelerometers V²/R (``curving_bias``)."""
+    sensors read the curve itself — gyros −V/R, accelerometers −V²/R (``curving_bias``, derived
+    in :class:`plants.model.Output`)."""
     F = np.zeros(model.n_dof)
     lateral = np.array([d.startswith(("y_c", "y_b")) for d in model.dofs], dtype=float)
     for c in (model.closure or {}).get("controllers", []):

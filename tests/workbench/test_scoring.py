@@ -135,20 +135,70 @@ def test_multiloop_disk_margin_agrees_with_python_control(baseline):
     assert m.disk_alpha <= min(single)                  # simultaneous changes: never more margin
 
 
-def test_gyro_feedback_in_a_curve_reads_the_turning_rate(baseline):
-    """A static truck yaw-rate gyro law T_bc = k·ω_b: in a steady curve the gyro reads V/R,
-    so the equilibrium is the passive one with an extra torque k·V/R between truck and
-    carbody.  Built by hand (K q = F + G_T·k·V/R) and through the closure: 1e-9."""
-    k = 2e5
-    K = ct.ss([], [], [], [[k]], inputs=["omega_b"], outputs=["T_bc"], name="gyro")
+@pytest.mark.parametrize("sensor, reading", [
+    ("omega_b", lambda V: -V),         # gyro: dψ/dt = −V/R (per unit curvature: −V)
+    ("a_c", lambda V: -V**2),          # accelerometer: centripetal −V²/R, inward
+])
+def test_absolute_sensor_laws_in_a_curve_read_the_physical_signs(baseline, sensor, reading):
+    """Static laws T_bc = k·ω_b and T_bc = k·a_c on the LMO.  In a steady curve (y outward,
+    the curve's centre on −y, track heading ψ(x) = −x/R, see plants.model.Output) a truck
+    yaw-rate gyro reads the turning rate −V/R and a carbody accelerometer the specific
+    force −V²/R; in steady state q̇ = q̈ = 0, so the law applies the torque k·(reading)
+    and the equilibrium is K q = F_curve + g_T·k·(reading), built here by hand from the
+    passive model's curving loads.  Agreement with the closure's ``steady_curving``: 1e-9
+    (both are one linear solve of the same K).  The effect of the law must be visible
+    (≥ 1 % of passive), so a flipped sign cannot hide."""
+    from workbench.curving import curving_loads
+    k = 2e5 if sensor == "omega_b" else 2e4
+    K = ct.ss([], [], [], [[k]], inputs=[sensor], outputs=["T_bc"], name="law")
     fam = dict(params=baseline, carbody="lmo")
     V = np.array([20.0, 40.0])
     got = workbench.steady_curving(fam | {"controller": K}, V).yR[""]
+    passive = workbench.steady_curving(fam, V).yR[""]
     model = workbench.as_model(fam)
-    from workbench.curving import curving_loads
     g = model.G[:, model.actuators.index("T_bc")]
-    want = [np.linalg.solve(model.K, curving_loads(model, v, 1.0) + g * k * v)[model.dofs.index("y_b")] for v in V]
-    assert np.allclose(got, want, rtol=1e-9)
+    want = [np.linalg.solve(model.K, curving_loads(model, v, 1.0) + g * k * reading(v))[model.dofs.index("y_b")]
+            for v in V]
+    assert np.allclose(got, want, rtol=1e-9, atol=0)
+    assert np.all(np.abs(got - passive) > 0.01 * np.abs(passive))
+
+
+def test_curve_readings_follow_the_track_geometry(baseline):
+    """Kinematic check of the gyro and accelerometer signs against the geometry the
+    relative sensors see.  The RPB's curving loads carry the secondary preloads
+    K_c·off_lat and K_b·off_yaw at each truck (Eq. 10.1.x extension): measured here as
+    ∂F/∂K_c and ∂F/∂K_b along the F_bc/T_bc columns.  With the track at lateral
+    y_track(x) = −off_lat(x) and heading ψ(x) = −off_yaw(x) relative to the carbody's
+    tangent, a body following the track at V turns at V·dψ/dx and accelerates at
+    V²·d²y_track/dx²; both must equal the sensors' curve readings (c1·V + c2·V²)/R
+    (1e-12), and the LMO's centrifugal load on y_c must be −m_c·(accelerometer reading)."""
+    import dataclasses
+    from plants.model import ACCELEROMETER_CURVE_READING, GYRO_CURVE_READING
+    from workbench.curving import curving_loads
+    R, V = 1000.0, 40.0
+    def loads(**change):
+        m = workbench.as_model(dict(params=dataclasses.replace(baseline, **change), carbody="rpb"))
+        return m, curving_loads(m, V, R)
+    m0, F0 = loads()
+    dKc = 1e3
+    dKb = 1e3
+    _, Fc = loads(K_c=baseline.K_c + dKc)
+    _, Fb = loads(K_b=baseline.K_b + dKb)
+    cols = lambda a: np.column_stack([m0.G[:, m0.actuators.index(f"{a}{s}")] for s in "12"])
+    off_lat = np.linalg.lstsq(cols("F_bc"), (Fc - F0) / dKc, rcond=None)[0]
+    off_yaw = np.linalg.lstsq(cols("T_bc"), (Fb - F0) / dKb, rcond=None)[0]
+    x = np.array([baseline.L, -baseline.L])
+    psi, y_track = -off_yaw, -off_lat
+    turn_rate = V * (psi[0] - psi[1]) / (x[0] - x[1])               # V·dψ/dx
+    accel = V**2 * 2 * y_track[0] / x[0] ** 2                       # y_track(0) = 0, dy/dx(0) = 0
+    assert y_track[0] == pytest.approx(y_track[1], rel=1e-9)        # symmetric about the centre
+    c1, c2 = GYRO_CURVE_READING
+    a1, a2 = ACCELEROMETER_CURVE_READING
+    assert turn_rate == pytest.approx((c1 * V + c2 * V**2) / R, rel=1e-12)
+    assert accel == pytest.approx((a1 * V + a2 * V**2) / R, rel=1e-9)
+    lmo = workbench.as_model(dict(params=baseline, carbody="lmo"))    # no secondary preloads
+    assert curving_loads(lmo, V, R)[lmo.dofs.index("y_c")] == pytest.approx(
+        -baseline.m_c * (a1 * V + a2 * V**2) / R, rel=1e-12)
 
 
 def test_unstable_speeds_carry_a_status_and_no_number(baseline):
