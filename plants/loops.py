@@ -61,7 +61,9 @@ class LoopMargins:
     sets it — 0 for the DC limit L(0), ``inf`` for the high-frequency limit L(∞) = D.
     ``phase_margin_deg``: the phase change at a gain crossover (|L| = 1, at
     ``phase_margin_freq``) that puts L on −1, lag positive, lead negative, the smallest in
-    size; ``delay_margin_s``: the smallest lag/ω_gc over crossovers.  Disk margin α
+    size; ``delay_margin_s``: the smallest lag/ω_gc over crossovers, at the gain crossover
+    ``delay_margin_freq`` (rad/s) — not always the PM's crossover: a delay only adds lag, so
+    a lead of |PM| there needs 360° − |PM| of delay lag and another crossover can set it.  Disk margin α
     (balanced, 2/max|S − T|, Blight et al. 1994 / Seiler et al. 2020) with the equivalent
     symmetric gain factor and phase (deg).  ``open_loop_rhp`` (P), clockwise Nyquist
     ``encirclements`` of −1 (N) and ``closed_loop_rhp`` (Z, counted from the closed-loop
@@ -88,6 +90,7 @@ class LoopMargins:
     encirclements: int
     closed_loop_rhp: int
     nyquist_consistent: bool
+    delay_margin_freq: float | None = None
 
     @property
     def gain_margin_upper_db(self):
@@ -197,6 +200,7 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
     gml = max(lo) if lo else (None, None)
     # gain crossovers |L| = 1 (refined)
     pm = dm = pmf = None
+    dmf = None                                             # the delay margin's crossover (rad/s)
     mag = np.abs(H) - 1
     for j in np.flatnonzero(np.sign(mag[1:]) != np.sign(mag[:-1])):
         ga, gb = abs(Lw(w[j])) - 1, abs(Lw(w[j + 1])) - 1
@@ -208,7 +212,7 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
         if pm is None or abs(m) < abs(pm):
             pm, pmf = float(m), float(f)
         if f > 0 and (dm is None or lag / f < dm):
-            dm = float(lag / f)                            # a delay only adds lag
+            dm, dmf = float(lag / f), float(f)             # a delay only adds lag
     # balanced disk margin α = 2/max|S − T|, S − T = (1 − L)/(1 + L); peak refined
     st = lambda h: np.abs((1 - h) / (1 + h))
     v = st(H)
@@ -226,7 +230,7 @@ def siso_margins(L, *, actuator: str = "u", speed_m_s: float = float("nan"), clo
     gain = (1 + alpha / 2) / (1 - alpha / 2) if alpha < 2 else math.inf
     phase = float(np.degrees(2 * np.arctan(alpha / 2)))
     return LoopMargins(actuator, speed_m_s, True, "closed loop stable", gmu[0], gmu[1], gml[0], gml[1],
-                       pm, pmf, dm, alpha, gain, phase, wpk, P, N, Z, Z == N + P)
+                       pm, pmf, dm, alpha, gain, phase, wpk, P, N, Z, Z == N + P, delay_margin_freq=dmf)
 
 
 def mu_upper(Mw, *, sweeps: int = 3, iters: int = 30, refine=None):
