@@ -1,11 +1,14 @@
 """The comparison of designs: per speed, every design's metrics (best bold), margins, and
-one sentence saying which design is best on what; full-state bounds apart."""
+one sentence saying which design is best on what; a design unusable in curves (worst-truck
+|y_b·R| above :data:`workbench.compare.UNUSABLE_CURVING_FACTOR` × passive) is marked in
+every row that ranks it; full-state bounds apart."""
 from __future__ import annotations
 
 import math
 
 from plants.units import INCH, MPH
 
+from ..compare import UNUSABLE_CURVING_FACTOR, unusable_note
 from .markdown import fmt, table
 
 #: (header, row key, unit in the sentence) — lower is better
@@ -19,6 +22,14 @@ HIGHER = [("min GM upper [dB]", lambda r: _min_over(r, lambda m: _db(m["gain_mar
                                                   else abs(m["phase_margin_deg"])), "deg"),
           ("min loop disk α", lambda r: _min_over(r, lambda m: m["disk_alpha"]), ""),
           ("multi-loop disk α", lambda r: (r.get("multiloop") or {}).get("disk_alpha"), "")]
+
+
+#: said under every margins summary table
+MARGINS_NOTE = ("Each column: the worst loop over the actuators (each loop broken at its actuator, the others "
+                "closed). GM in dB above / below the nominal gain; |PM|: the size of the phase margin in the "
+                "python-control/MATLAB convention (the phase change that puts L on −1, wrapped into "
+                "(−180°, 180°], lag positive, lead negative); each number's own crossover frequency is in "
+                "the design's margin table.")
 
 
 def _txt(v):
@@ -68,23 +79,37 @@ def comparison_md(results, study) -> list:
           "value per column in **bold** (lowest, or highest for margins; unstable designs excluded; none where "
           "every design has the same value). V_c: the first loss of stability in the study's speed range. "
           "Ride columns: the worst carbody location (RPB: front, centre or rear). RMS TE and curving: the worst truck (curving: |y_b·R|). Margins: the "
-          "worst loop over the actuators ('inf': no crossing on that side).", ""]
+          "worst loop over the actuators ('inf': no crossing on that side). A design whose worst-truck steady-curving "
+          f"error |y_b·R| is above {fmt(UNUSABLE_CURVING_FACTOR, 3)} × the passive vehicle's (same vehicle and speed) "
+          "is *unusable in curves* (twice the passive offset puts the wheel on its flange on the curves of a line "
+          "laid out for the passive vehicle): its rows and the sentence say so, with its factor.", ""]
     groups = {}
     for r in results:
         groups.setdefault(_vehicle(r), []).append(r)
+    comparisons = {}
     for i, v in enumerate(study.speeds):
         md.append(f"### {fmt(v / MPH, 3)} mph ({fmt(v)} m/s)")
         md.append("")
         for label, members in groups.items():
             if len(groups) > 1:
                 md += [f"**{label}**", ""]
-            md += _speed_tables(members, i)
-            md.append(_comparison(members, study).sentence(i))
+            cmp_ = comparisons.setdefault(label, _comparison(members, study))
+            md += _speed_tables(members, i, cmp_.unusable(i))
+            md.append(cmp_.sentence(i))
             md.append("")
     return md
 
 
-def _speed_tables(results, i) -> list:
+def _named(r, unusable):
+    """The design's name cell, marked when it is unusable in curves."""
+    f = unusable.get(r["name"])
+    return r["name"] if f is None else f"{r['name']} — **{unusable_note(f)}**"
+
+
+def _speed_tables(results, i, unusable=None) -> list:
+    """The metrics and margins tables of one vehicle's designs at the ``i``-th speed;
+    ``unusable``: {name: curving factor} of the designs unusable in curves there."""
+    unusable = unusable or {}
     md = []
     rows_i = [r["speeds"][i] for r in results]
     best = {key: _bold([s.get(key) if s["stable"] else None for s in rows_i], min) for _, key, _ in LOWER}
@@ -96,7 +121,7 @@ def _speed_tables(results, i) -> list:
         first = _first_loss(r)
         vc = ("none" if not first else
               f"unstable from {fmt(first)} (the low end)" if not r["critical"]["stable_at_start"] else fmt(first))
-        row = [r["name"], "yes" if s["stable"] else "**no**", vc]
+        row = [_named(r, unusable), "yes" if s["stable"] else "**no**", vc]
         for _, key, _ in LOWER:
             if not s["stable"]:
                 row.append("—")
@@ -114,7 +139,7 @@ def _speed_tables(results, i) -> list:
         best_h = {h: _bold([f(s) for _, s in fed], max, allow_inf=True) for h, f, _ in HIGHER}
         mrows = []
         for r, s in fed:
-            row = [r["name"]]
+            row = [_named(r, unusable)]
             for h, f, _ in HIGHER:
                 val = f(s)
                 txt = "inf" if val is not None and math.isinf(val) else fmt(val, 3)
@@ -122,7 +147,7 @@ def _speed_tables(results, i) -> list:
                            else txt)
             mrows.append(row)
         md.append(table(["design (feedback)"] + [h for h, _, _ in HIGHER], mrows))
-        md.append("")
+        md += ["", MARGINS_NOTE, ""]
     return md
 
 

@@ -286,6 +286,20 @@ def _tracking_md(res, figs):
     return md
 
 
+#: said under every margin table: the conventions of its numbers (plants.loops.siso_margins)
+MARGIN_CONVENTIONS = (
+    "Conventions (python-control/MATLAB `margin`): L is the return ratio at the actuator, closed loop "
+    "1 + L = 0, every other loop closed. GM: the factor on the loop gain at which stability changes, "
+    "with the frequency of its real-axis crossing (DC: L(0); ω→∞: L(∞) = D); 'none': no such gain on "
+    "that side. PM: at each gain crossover |L(jω)| = 1 the phase change that puts L on −1 "
+    "(L·e^{−j·PM} = −1), wrapped into (−180°, 180°]: positive a lag, negative a lead; the one smallest "
+    "in size is shown, at its crossover ω_PM (a stable loop can have a negative PM: a lead of that much "
+    "destabilises it). Delay margin: the smallest delay τ = lag/ω over the gain crossovers, the lag taken "
+    "in [0°, 360°) since a delay only adds lag, at its own crossover ω_DM, which can differ from ω_PM. "
+    "Disk α: balanced disk margin 2/max|S − T| at the frequency of the peak. P/N/Z: open-loop "
+    "right-half-plane poles, clockwise encirclements of −1, closed-loop right-half-plane poles.")
+
+
 def _margins_md(res, figs):
     md = ["### Loop margins at each actuator", ""]
     rows = []
@@ -293,15 +307,18 @@ def _margins_md(res, figs):
         for m in r["margins"].values():
             pnz = f"{m['open_loop_rhp']}/{m['encirclements']}/{m['closed_loop_rhp']}"
             if not m["closed_loop_stable"]:
-                rows.append([fmt(m["speed_m_s"] / MPH, 3), m["actuator"], m["verdict"], "—", "—", "—", "—", "0",
-                             pnz, fmt(m["nyquist_consistent"])])
+                rows.append([fmt(m["speed_m_s"] / MPH, 3), m["actuator"], m["verdict"], "—", "—", "—", "—", "—",
+                             "0", pnz, fmt(m["nyquist_consistent"])])
                 continue
             rows.append([fmt(m["speed_m_s"] / MPH, 3), m["actuator"], _gm(m, "upper"), _gm(m, "lower"),
-                         fmt(m["phase_margin_deg"]), fmt(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
-                         fmt(m["disk_alpha"]), pnz, fmt(m["nyquist_consistent"])])
-    md.append(table(["V [mph]", "actuator", "GM upper (factor, at)", "GM lower (factor, at)", "PM [deg]",
-                     "ω_gc [rad/s]", "delay margin [s]", "disk α", "P/N/Z", "Nyquist = poles"], rows))
+                         fmt(m["phase_margin_deg"]), _w(m["phase_margin_freq"]), fmt(m["delay_margin_s"]),
+                         _w(m.get("delay_margin_freq")), f"{fmt(m['disk_alpha'])} ({_w(m['disk_freq'])})",
+                         pnz, fmt(m["nyquist_consistent"])])
+    md.append(table(["V [mph]", "actuator", "GM upper (factor, dB, at)", "GM lower (factor, dB, at)", "PM [deg]",
+                     "ω_PM [rad/s]", "delay margin [s]", "ω_DM [rad/s]", "disk α (at [rad/s])", "P/N/Z",
+                     "Nyquist = poles"], rows))
     md.append("")
+    md += [MARGIN_CONVENTIONS, ""]
     ml = [(r["speed_m_s"], r["multiloop"]) for r in res["speeds"] if r.get("multiloop")]
     if ml:
         md.append("Multi-loop disk margin (simultaneous changes at every actuator): " + "; ".join(
@@ -312,12 +329,17 @@ def _margins_md(res, figs):
     return md
 
 
+def _w(w):
+    """A frequency of a margin (rad/s): 'DC', 'ω→∞', '—' (none) or the number."""
+    return "—" if w is None else "DC" if w == 0 else "ω→∞" if w in ("inf", math.inf) else fmt(w)
+
+
 def _gm(m, side):
     """Gain margin factor with where its real-axis crossing is (DC, ω→∞ or rad/s)."""
     g, w = m[f"gain_margin_{side}"], m[f"gain_margin_{side}_freq"]
     if g is None:
         return "none"
-    at = "DC" if w == 0 else "ω→∞" if w == "inf" else f"{fmt(w)} rad/s"
+    at = _w(w) if w == 0 or w in ("inf", math.inf) else f"{fmt(w)} rad/s"
     return f"{fmt(g)} ({fmt(20 * math.log10(g), 3)} dB, {at})"
 
 

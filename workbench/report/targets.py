@@ -15,6 +15,7 @@ import numpy as np
 
 from plants.units import FT, INCH, MPH
 
+from ..compare import curving_factor, unusable_note
 from .markdown import fmt, table
 
 THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
@@ -72,7 +73,7 @@ def targets_md(results, study, cert_items=None) -> list:
         peers = [x for x in study.designs if (x.family["carbody"], x.family["truck"], x.family["yaw_secondary"])
                  == vehicle and x.controller.get("type", "none") in THESIS_TYPES and x.name in by_name]
         passive = next((by_name[x.name] for x in peers if x.controller.get("type", "none") == "none"), None)
-        rows = []
+        rows, unusable = [], []
 
         def add(what, ok, detail):
             rows.append([what, "met" if ok else "**NOT met**", detail])
@@ -115,8 +116,11 @@ def targets_md(results, study, cert_items=None) -> list:
                 mine = s["curving_yR_m2"]
                 ref = passive["speeds"][i]["curving_yR_m2"]
                 worst = max(abs(mine[k]) / abs(ref[k]) for k in mine)
+                bad = unusable_note(curving_factor(s, passive["speeds"][i]))
+                if bad:
+                    unusable.append(f"{mph} ({bad})")
                 add(f"{mph}: steady curving ≤ passive", worst <= 1 + 1e-9,
-                    f"worst truck |y_b·R| = {fmt(worst, 6)} × passive")
+                    f"worst truck |y_b·R| = {fmt(worst, 6)} × passive" + (f"; **{bad}**" if bad else ""))
             te = max(s["rms_te_m"].values()) / INCH
             for p in peers:
                 ps = by_name[p.name]["speeds"][i]
@@ -129,7 +133,8 @@ def targets_md(results, study, cert_items=None) -> list:
                     f"({fmt(s['asd_peak_g2_per_hz'] / ps['asd_peak_g2_per_hz'], 3)}×)")
         met = sum(1 for x in rows if x[1] == "met")
         md += [f"### Targets: {d.name}", "",
-               f"{met} of {len(rows)} targets met. Where one is not, the row says by how much.", ""]
+               f"{met} of {len(rows)} targets met. Where one is not, the row says by how much."
+               + (f" **Unusable in curves** at {'; '.join(unusable)}." if unusable else ""), ""]
         md.append(table(["target", "verdict", "achieved"], rows))
         md.append("")
         if met < len(rows):
