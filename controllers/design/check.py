@@ -5,15 +5,8 @@ physical unit."""
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sl
 
-from .norms import closed_loop, h2_frequency, h2_lyapunov, rms_per_output
-
-
-def balanced(A, B, C):
-    """A diagonal similarity that balances A (LAPACK gebal, no permutation), applied."""
-    _, (s, _) = sl.matrix_balance(A, permute=False, separate=True)
-    return A * (1 / s)[:, None] * s[None, :], B / s[:, None], C * s[None, :]
+from .norms import balanced, closed_loop, h2_frequency, h2_lyapunov, hinf_norm, rms_per_output  # noqa: F401
 
 
 def achieved(problem, K) -> dict:
@@ -30,8 +23,10 @@ def achieved(problem, K) -> dict:
 
 
 def closed_loop_facts(problem, A, B, C, D) -> dict:
-    """Stability, H2 norm (two ways) and per-output RMS (physical units) of a closed loop
-    (A, B, C, D) from the problem's disturbances to its performance signals."""
+    """Stability, H2 norm (two ways: Lyapunov, frequency integration), H∞ norm (two ways:
+    SLICOT AB13DD, refined frequency sweep) and per-output RMS (physical units) of a closed
+    loop (A, B, C, D) from the problem's disturbances to its performance signals — the
+    numbers of the controller that is returned, saved and scored (a reduced one's own)."""
     poles = np.linalg.eigvals(A)
     stable = bool(poles.real.max() < 0)
     out = {"closed_loop_stable_design_model": stable,
@@ -44,6 +39,7 @@ def closed_loop_facts(problem, A, B, C, D) -> dict:
     rms = rms_per_output(Ab, Bb, Cb)
     out["h2_norm"] = {"lyapunov": h_l, "frequency_integration": h_f,
                       "relative_difference": abs(h_l - h_f) / h_l if h_l else 0.0}
+    out["hinf_norm"] = hinf_norm(Ab, Bb, Cb, D)
     out["rms_design_model"] = {
         name: {"value": float(r * problem.performance_scale[name][0]), "unit": problem.performance_scale[name][1]}
         for name, r in zip(problem.partition["performance"], rms)}

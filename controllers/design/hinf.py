@@ -22,12 +22,11 @@ import control as ct
 import numpy as np
 
 from plants import ModelError
-from plants.lti import Response
 
 from . import options as opt
-from .check import achieved, balanced
+from .check import achieved
 from .lqg import _check_effort
-from .norms import closed_loop
+from .norms import closed_loop, hinf_norm  # noqa: F401 (hinf_norm re-exported)
 from .result import Design
 from .scaling import scale
 
@@ -107,34 +106,6 @@ def h2(problem, *, time_limit_s: float = 60.0, name: str = "H2") -> Design:
         raise SynthesisError("SB10HD returned a controller that does not stabilise the design model "
                              f"(max Re λ = {info['max_real_pole_per_s']:.3g} 1/s)")
     return Design(K, "h2", problem, info, name=name)
-
-
-def hinf_norm(A, B, C, D, *, sweep: bool = True) -> dict:
-    """‖G‖∞ of a stable closed loop by SLICOT AB13DD (``control.linfnorm``) and, with
-    ``sweep``, independently by the largest singular value on a log grid packed at the
-    poles, its maximum refined by bounded minimisation."""
-    from scipy.optimize import minimize_scalar
-    Ab, Bb, Cb = balanced(A, B, C)
-    out = {"slicot_ab13dd": float(ct.linfnorm(ct.ss(Ab, Bb, Cb, D))[0])}
-    if not sweep:
-        return out
-    lam = np.linalg.eigvals(Ab)
-    w = np.logspace(-3, np.log10(1e2 * np.abs(lam).max()), 1500)
-    osc = lam[lam.imag > 0]
-    w = np.unique(np.concatenate([w, (osc.imag[:, None] + np.abs(osc.real)[:, None]
-                                      * np.tan(np.linspace(-1.5, 1.5, 21))).ravel().clip(1e-6)]))
-    resp = Response(Ab, Bb, Cb, D)
-    smax = lambda x: np.linalg.svd(resp(x), compute_uv=False)[:, 0]
-    sv = smax(w)
-    k = int(np.argmax(sv))
-    peak, wpk = float(sv[k]), float(w[k])
-    if 0 < k < len(w) - 1:
-        r = minimize_scalar(lambda u: -smax([np.exp(u)])[0], bounds=(np.log(w[k - 1]), np.log(w[k + 1])),
-                            method="bounded", options={"xatol": 1e-10})
-        if -r.fun > peak:
-            peak, wpk = float(-r.fun), float(np.exp(r.x))
-    out.update(frequency_sweep=peak, peak_freq_rad_s=wpk)
-    return out
 
 
 def _gamma_start(problem, sp, time_limit_s):

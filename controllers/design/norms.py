@@ -7,8 +7,10 @@ noise in, ‖G‖₂² is the output's mean square.
 """
 from __future__ import annotations
 
+import control as ct
 import numpy as np
 import scipy.linalg as sl
+from scipy.optimize import minimize_scalar
 
 from plants import ModelError
 from plants.lti import Response
@@ -68,3 +70,36 @@ def rms_per_output(A, B, C) -> np.ndarray:
         return np.full(C.shape[0], np.inf)
     P = sl.solve_continuous_lyapunov(A, -B @ B.T)
     return np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", C, P, C), 0.0))
+
+
+def balanced(A, B, C):
+    """A diagonal similarity that balances A (LAPACK gebal, no permutation), applied."""
+    _, (s, _) = sl.matrix_balance(A, permute=False, separate=True)
+    return A * (1 / s)[:, None] * s[None, :], B / s[:, None], C * s[None, :]
+
+
+def hinf_norm(A, B, C, D, *, sweep: bool = True) -> dict:
+    """‖G‖∞ of a stable closed loop by SLICOT AB13DD (``control.linfnorm``) and, with
+    ``sweep``, independently by the largest singular value on a log grid packed at the
+    poles, its maximum refined by bounded minimisation."""
+    Ab, Bb, Cb = balanced(A, B, C)
+    out = {"slicot_ab13dd": float(ct.linfnorm(ct.ss(Ab, Bb, Cb, D))[0])}
+    if not sweep:
+        return out
+    lam = np.linalg.eigvals(Ab)
+    w = np.logspace(-3, np.log10(1e2 * np.abs(lam).max()), 1500)
+    osc = lam[lam.imag > 0]
+    w = np.unique(np.concatenate([w, (osc.imag[:, None] + np.abs(osc.real)[:, None]
+                                      * np.tan(np.linspace(-1.5, 1.5, 21))).ravel().clip(1e-6)]))
+    resp = Response(Ab, Bb, Cb, D)
+    smax = lambda x: np.linalg.svd(resp(x), compute_uv=False)[:, 0]
+    sv = smax(w)
+    k = int(np.argmax(sv))
+    peak, wpk = float(sv[k]), float(w[k])
+    if 0 < k < len(w) - 1:
+        r = minimize_scalar(lambda u: -smax([np.exp(u)])[0], bounds=(np.log(w[k - 1]), np.log(w[k + 1])),
+                            method="bounded", options={"xatol": 1e-10})
+        if -r.fun > peak:
+            peak, wpk = float(-r.fun), float(np.exp(r.x))
+    out.update(frequency_sweep=peak, peak_freq_rad_s=wpk)
+    return out

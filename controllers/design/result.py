@@ -50,18 +50,28 @@ class Design:
         out.append(f"solver {i.get('solver', '—')} ({i.get('status', '—')})")
         if self.speed_m_s:
             out.append(f"design speed {self.speed_m_s / 0.44704:.0f} mph ({self.speed_m_s:.4g} m/s)")
+        red = i.get("reduction")
+        this = f"this {self.controller.nstates}-state controller's" if red else "this controller's"
         if "h2_norm" in i and i["h2_norm"]:
             h = i["h2_norm"]
-            out.append(f"H2 cost on the design model {g(h['lyapunov'])} (Lyapunov) / "
+            out.append(f"{this} H2 cost on the design model {g(h['lyapunov'])} (Lyapunov) / "
                        f"{g(h['frequency_integration'])} (frequency integration)")
+        if i.get("hinf_norm"):
+            h = i["hinf_norm"]
+            out.append(f"{this} ‖T_zw‖∞ on the design model {g(h['slicot_ab13dd'])} (AB13DD) / "
+                       f"{g(h.get('frequency_sweep'))} (sweep)")
         if "gamma_recomputed" in i:
             r = i["gamma_recomputed"]
-            out.append(f"γ = {g(i['gamma_solver'], 5)} (solver), ‖T_zw‖∞ = {g(r['slicot_ab13dd'])} (AB13DD) / "
-                       f"{g(r['frequency_sweep'])} (sweep)")
-        if "reduction" in i:
-            r = i["reduction"]
+            full = f"the full-order ({red['full_order']}-state) synthesis" if red else "the synthesis"
+            out.append(f"{full}: γ = {g(i['gamma_solver'], 5)} (solver), ‖T_zw‖∞ = {g(r['slicot_ab13dd'])} "
+                       f"(AB13DD) / {g(r['frequency_sweep'])} (sweep)")
+        if red:
+            r = red
+            inf = (f", ‖T_zw‖∞ {g(r['hinf_full'])} → {g(r['hinf_reduced'])}" if r.get("hinf_full") is not None
+                   else "")
             out.append(f"reduced {r['full_order']} → {r['order']} states (H2 {g(r['h2_full'])} → "
-                       f"{g(r['h2_reduced'])}, tolerance {r['tolerance']:g})")
+                       f"{g(r['h2_reduced'])}{inf}; {r.get('criteria', 'H2 cost within tolerance')} "
+                       f"{r['tolerance']:g})")
         if "spec_met" in i:
             out.append(f"{i['spec']}: {'met' if i['spec_met'] else 'NOT met'} (slack {g(i['spec_slack'], 3)} dB/deg)")
         if "targets" in i and isinstance(i["targets"], dict):
