@@ -17,7 +17,8 @@ LOWER = [("ASD peak [g²/Hz]", "asd_peak_g2_per_hz", "g²/Hz"), ("RMS [g]", "rms
          ("RMS TE [in]", "rms_te_in", "in"), ("power [hp] (best: least in size)", "control_power_hp", "hp")]
 #: (header, function of a row → value or None, unit) — higher is better
 HIGHER = [("min GM upper [dB]", lambda r: _min_over(r, lambda m: _db(m["gain_margin_upper"])), "dB"),
-          ("min GM lower [dB below]", lambda r: _min_over(r, lambda m: -_db(m["gain_margin_lower"])), "dB"),
+          ("min GM lower [dB below]", lambda r: _min_over(r, lambda m: math.inf if m["gain_margin_lower"] is None
+                                                           else -_db(m["gain_margin_lower"])), "dB"),
           ("min |PM| [deg]", lambda r: _min_over(r, lambda m: None if m["phase_margin_deg"] is None
                                                   else abs(m["phase_margin_deg"])), "deg"),
           ("min loop disk α", lambda r: _min_over(r, lambda m: m["disk_alpha"]), ""),
