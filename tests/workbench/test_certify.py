@@ -251,3 +251,30 @@ def test_result_is_data(baseline):
     # powers of two: the scaling is exact in float64
     assert np.all(np.log2(c.state_scale) == np.round(np.log2(c.state_scale)))
     assert "certified over 5–80 m/s" in c.text()
+
+
+def test_dense_grid_backstop_refuses_a_p_that_only_the_vertices_accept(baseline, monkeypatch):
+    """The dense-grid re-check is a required margin, not decoration: with the vertex and
+    bound margins forced to pass (monkeypatched) and the solved P replaced by the identity
+    — which is no Lyapunov matrix of the passive RC-LMO (lightly damped modes) — the grid
+    margins computed with that P on the true closed-loop matrices are negative, so the
+    verdict must be 'not certified' with the grid named as the reason."""
+    real_solve = lmi.solve
+
+    def identity_p(*args, **kwargs):
+        sol = real_solve(*args, **kwargs)
+        if sol["P"] is not None:
+            sol = dict(sol, P=[np.eye(len(p)) for p in sol["P"]], t=-1.0)
+        return sol
+
+    def all_pass(A_vertices, P, alpha_hat, zeta, form):
+        return {"P": 1.0, "lyapunov@0,0": 1.0, "lyapunov@1,0": 1.0}
+
+    monkeypatch.setattr(lmi, "solve", identity_p)
+    monkeypatch.setattr(lmi, "vertex_margins", all_pass)
+    fam = dict(params=baseline, carbody="lmo")
+    cert = certify(fam, speed_range=(10.0, 60.0), lyapunov="common")
+    assert not cert.certified
+    grid_keys = [k for k in cert.margins if k.startswith("grid:")]
+    assert grid_keys and all(cert.margins[k] < 0 for k in grid_keys)
+    assert any("grid:" in r for r in cert.reasons), cert.reasons
