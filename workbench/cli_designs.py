@@ -22,14 +22,84 @@ def _design_lines(d) -> list:
                  + (f"; design speed {s.speed_m_s / MPH:.0f} mph ({s.speed_m_s:.4g} m/s)" if s.speed_m_s else ""))
     i = s.info
     lines += [f"  {x}" for x in s.facts() if not x.startswith("design speed")]
-    if "margins_design_speed" in i:
-        for a, m in i["margins_design_speed"].items():
-            pm = "none" if m["phase_margin_deg"] is None else f"{m['phase_margin_deg']:.1f} deg"
-            lines.append(f"    {a}: PM {pm}, disk α {m['disk_alpha']:.3f}")
     if "rms_design_model" in i:
         lines.append("  RMS on the design model: " + ", ".join(
             f"{k} {_fmt(v['value'])} {v['unit']}" for k, v in i["rms_design_model"].items()))
     return lines
+
+
+def _margins(d, study, lines) -> dict:
+    """Loop margins of a design at its design speed (the study's first speed for a design
+    without one), each loop broken at one actuator the controller drives; said and as data."""
+    from .family import as_model
+    from .margins import loop_margins
+    if d.bound:
+        lines.append("  margins: none (a full-state bound is not a controller a vehicle carries)")
+        return {}
+    V = d.synthesis.speed_m_s or study.speeds[0]
+    fam = dict(d.family)
+    held = fam.get("controller")
+    if getattr(getattr(held, "controller", None), "scheduled", False):
+        fam["controller"] = held.controller(V)
+    model = as_model(fam)
+    out = {}
+    lines.append(f"  margins at {V / MPH:.0f} mph ({V:.4g} m/s)"
+                 + ("" if d.synthesis.speed_m_s else ", the study's first speed") + ":")
+    for a in d.synthesis.controller.output_labels:
+        if a not in model.actuators:
+            continue
+        m = loop_margins(fam, V, a)
+        out[a] = m.to_dict()
+        lines.append(f"    {a}: {m.text().split(': ', 1)[1]}")
+    return {"speed_m_s": V, "loops": out}
+
+
+def _write_files(study, chosen, out) -> dict:
+    """The chosen designs' controller files under ``out/controllers``, written in a
+    temporary directory first and moved into place only when every file is written and
+    no two designs map to the same file (which would overwrite one with the other)."""
+    import dataclasses
+    import os
+    import shutil
+    import tempfile
+
+    from .report.saved import controller_files
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OSError(f"-o/--output {out}: cannot create it ({exc.strerror})") from None
+    if not out.is_dir():
+        raise OSError(f"-o/--output {out}: not a directory")
+    tmp = Path(tempfile.mkdtemp(prefix=".railwb-design.tmp-", dir=out))
+    try:
+        owner = {}
+        for d in chosen:                          # one design at a time: a second one to a path is a clash
+            sub = dataclasses.replace(study, designs=[d])
+            (tmp / "one").mkdir()
+            got = controller_files(sub, tmp / "one")
+            for rel in (got.get(d.name) or []) if isinstance(got.get(d.name), list) else [got.get(d.name)]:
+                if rel is None:
+                    continue
+                if rel in owner:
+                    raise ValueError(f"-o/--output: designs {owner[rel]!r} and {d.name!r} would both be written to "
+                                     f"{rel}; give one of them another name (controllers[].name)")
+                owner[rel] = d.name
+                (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
+                os.replace(tmp / "one" / rel, tmp / rel)
+            shutil.rmtree(tmp / "one", ignore_errors=True)
+        files = {}
+        for rel, name in owner.items():
+            (out / rel).parent.mkdir(parents=True, exist_ok=True)
+            os.replace(tmp / rel, out / rel)
+            if isinstance(files.get(name), list):
+                files[name].append(rel)
+            elif name in files:
+                files[name] = [files[name], rel]
+            else:
+                files[name] = rel
+        return files
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _certificates(d, study, lines) -> dict:
@@ -54,7 +124,6 @@ def cmd_design(args):
     from .cli_support import designs as _designs
     from .cli_support import emit as _emit
     from .cli_support import study_of as _study
-    from .report.saved import controller_files
     study = _study(args)
     chosen = [d for d in _designs(study, args.design) if d.synthesis is not None]
     if not chosen:
@@ -64,18 +133,14 @@ def cmd_design(args):
     for d in chosen:
         data.append({"design": d.name, **d.synthesis.to_dict()})
         lines += _design_lines(d)
+        data[-1]["margins"] = _margins(d, study, lines)
         if d.synthesis.method in ("fixed", "scheduled"):
             data[-1]["certificates"] = _certificates(d, study, lines)
     if args.output:
         out = Path(args.output)
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise OSError(f"-o/--output {out}: cannot create it ({exc.strerror})") from None
-        import dataclasses
-        sub = dataclasses.replace(study, designs=chosen)
-        files = controller_files(sub, out)
-        lines.append(f"wrote {len(files)} controller file(s) under {out / 'controllers'}")
+        files = _write_files(study, chosen, out)
+        n = sum(len(v) if isinstance(v, list) else 1 for v in files.values())
+        lines.append(f"wrote {n} controller file(s) under {out / 'controllers'}")
         for rec in data:
             rec["file"] = files.get(rec["design"])
     _emit(args, data, "\n".join(lines))

@@ -147,9 +147,19 @@ def designs(study, which):
     return out
 
 
+def _jsonable(obj):
+    """Objects json cannot write as they are (a Path, a VehicleParams): their text or dict."""
+    if hasattr(obj, "to_dict"):
+        return guards.json_safe(obj.to_dict())
+    try:
+        return guards.json_safe(float(obj))
+    except (TypeError, ValueError):
+        return str(obj)
+
+
 def emit(args, data, text):
     """``--json``: the data; otherwise the text."""
-    if args.json:
-        print(json.dumps(data, indent=1, sort_keys=True, default=float))
+    if args.json:                 # strict JSON: NaN as null, ±inf as "inf"/"-inf" (guards.json_safe)
+        print(json.dumps(guards.json_safe(data), indent=1, sort_keys=True, allow_nan=False, default=_jsonable))
     else:
         print(text)

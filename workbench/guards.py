@@ -181,6 +181,29 @@ def nan_to_none(values) -> list:
     return np.where(np.isnan(a), None, a).tolist()
 
 
+def json_safe(obj):
+    """``obj`` with every number JSON can hold: NaN (no number computed) as ``None``, ±inf
+    as the strings ``"inf"``/``"-inf"`` (the rule of :meth:`workbench.LoopMargins.to_dict`:
+    no such crossing), numpy scalars and arrays as Python numbers and lists, tuples as
+    lists; for ``json.dumps(..., allow_nan=False)``, so the output is strict JSON."""
+    if isinstance(obj, dict):
+        return {(k if isinstance(k, str) else str(k)): json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return json_safe(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj)
+        return None if math.isnan(v) else ("inf" if v > 0 else "-inf") if math.isinf(v) else v
+    if isinstance(obj, complex):
+        return json_safe([obj.real, obj.imag])
+    return obj
+
+
 def parse_positive(text) -> float | None:
     """``text`` (a string or number) as a finite number > 0, or None if it is not one."""
     try:

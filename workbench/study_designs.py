@@ -121,12 +121,26 @@ def _model(m, where, path, base):
     return _vehicle(m["vehicle"], where, f"{path}.vehicle", base) if "vehicle" in m else base
 
 
+def _distinct(designs, paths, at, where):
+    """The last design's name and file-name slug differ from every earlier design's: the
+    name chooses a design (``--design``) and the slug names its saved controller and its
+    report files, so two designs sharing one would overwrite each other's files."""
+    from .report.markdown import slug
+    new = designs[-1].name
+    for d, p in zip(designs, paths):
+        if d.name == new or slug(d.name) == slug(new):
+            same = "name" if d.name == new else f"file name {slug(new)!r}"
+            raise StudyError(f"{where}: {at}: design {new!r} has the same {same} as design {d.name!r} ({p}); "
+                             "give the controller table a distinct 'name'")
+    paths.append(at)
+
+
 def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44.704) -> list:
     """Every model × controller whose ``trucks`` include the model's truck; designed
     controllers are designed here, for each model (at ``design_speed``, default the
     study's first speed)."""
     specs = [_controller(c, where, f"controllers[{j}]", base_dir) for j, c in enumerate(ctrls)]
-    designs = []
+    designs, paths = [], []
     for i, m in enumerate(models):
         path = f"models[{i}]"
         mp = _model(m, where, path, base)
@@ -141,7 +155,8 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
                 fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
                            yaw_secondary=m.get("yaw_secondary", "parallel"))
                 with _at(where, cpath):
-                    synth, label = synthesis.synthesise(kind, values, fam, default_speed)
+                    synth, label = synthesis.synthesise(kind, values, fam, default_speed,
+                                                        own_vehicle=p if "vehicle" in c else None)
                 bound = not synth.implementable
                 gp = gv = None
                 if not bound:
@@ -162,6 +177,7 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
                                       + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
             designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,
                                   synth, bound))
+            _distinct(designs, paths, f"{path} × {cpath}", where)
     if not designs:
         used = sorted({(m.get("truck", "rc"), m.get("carbody", "lmo")) for m in models})
         raise StudyError(f"{where}: controllers: the study has no designs: no controller's 'trucks' and "

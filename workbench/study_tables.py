@@ -43,8 +43,8 @@ def _at(where, path):
             yield
         except StudyError:
             raise
-        except (ValueError, TypeError) as exc:
-            raise _err(where, path, str(exc)) from None
+        except (ValueError, TypeError) as exc:      # chained: --debug shows where it came from
+            raise _err(where, path, str(exc)) from exc
     for w in caught:
         warnings.warn(f"{where}: {path}: {w.message}", w.category, stacklevel=4)
 

@@ -178,9 +178,13 @@ def fixed_structured(params, carbody="rpb", truck="rc", yaw_secondary="parallel"
     washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0)
     rolloff_hz = opt.number(rolloff_hz, "rolloff_hz", unit="Hz", lo=0, allow_none=True)
     lead = opt.flag(lead, "lead")
-    opt.speed_pair(speed_range, "speed_range")
+    lo, hi = opt.speed_pair(speed_range, "speed_range")
     opt.speed_pair(low_range, "low_range")
     design_speeds = opt.speed_list(design_speeds, "design_speeds")
+    for i, v in enumerate(design_speeds):
+        if not lo * (1 - 1e-12) <= v <= hi * (1 + 1e-12):
+            raise ModelError(f"design_speeds[{i}] = {v:.4g} m/s: outside speed_range {lo:.4g}–{hi:.4g} m/s (the law "
+                             "is tuned over speed_range and checked at the design speeds within it)")
     zeta_min = opt.number(zeta_min, "zeta_min", lo=0, hi=1)
     gm_db = opt.number(gm_db, "gm_db (dB)", lo=0)
     pm_deg = opt.number(pm_deg, "pm_deg (deg)", lo=0, hi=90)

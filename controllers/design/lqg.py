@@ -14,6 +14,7 @@ import numpy as np
 from plants import ModelError
 
 from .check import achieved, closed_loop_facts
+from .options import error_text
 from .result import Design
 from .scaling import scale
 
@@ -97,6 +98,7 @@ def kalman(problem, *, ltr=None, method=None):
                              "numerically singular)")
         W = W + float(ltr) ** 2 * sp.B2 @ sp.B2.T
     Vn = sp.D21 @ sp.D21.T
+    W, Vn = 0.5 * (W + W.T), 0.5 * (Vn + Vn.T)      # symmetric to the last bit (python-control checks)
     Nn = sp.B1 @ sp.D21.T
     if np.abs(Nn).max() > 1e-12 * max(np.abs(W).max(), 1e-300):
         raise ModelError("the rail disturbance reaches a sensor directly (B1·D21ᵀ ≠ 0); the Kalman filter "
@@ -105,9 +107,12 @@ def kalman(problem, *, ltr=None, method=None):
         raise ModelError(f"method = {method!r}: expected None, 'slycot' or 'scipy' (the Riccati solver)")
     try:
         Ls, Ys, _ = ct.lqe(sp.A, np.eye(sp.A.shape[0]), sp.C2, W, Vn, method=method)
-    except Exception as exc:     # slycot raises its own arithmetic errors, often with no message
-        raise ModelError(f"Kalman filter: the filter Riccati equation failed ({type(exc).__name__}: {exc}); "
-                         "check the sensor noise levels and ltr") from None
+    except Exception as exc:     # slycot raises its own arithmetic errors, their text after a newline
+        why = error_text(exc)
+        raise ModelError(f"Kalman filter: the filter Riccati equation has no stabilising solution"
+                         + (f" with ltr = {ltr:g}" if ltr is not None else "") + f" ({why}); "
+                         + ("lower ltr (the largest q that works depends on the speed and the sensors)"
+                            if ltr is not None else "check the sensor noise levels")) from None
     return np.asarray(Ls), np.asarray(Ys), sp, (W, Vn, Nn)
 
 

@@ -13,6 +13,17 @@ from plants.units import speed_to_si, to_si
 from . import signals
 
 
+def error_text(exc) -> str:
+    """One line saying what a solver's exception says: its message with the line breaks
+    and runs of spaces collapsed (SLICOT's messages start with a newline, so their first
+    line is empty), or its type and error code (``info``) when it says nothing."""
+    msg = " ".join(str(exc).split())
+    if not msg:
+        info = getattr(exc, "info", None)
+        msg = "no message" + ("" if info is None else f", SLICOT info = {info}")
+    return f"{type(exc).__name__}: {msg}"
+
+
 def number(value, name, *, unit="", lo=None, hi=None, lo_open=True, hi_open=True, allow_none=False):
     """``value`` as a finite float within (lo, hi) (open or closed ends); a string with a
     unit is converted to ``unit`` (SI)."""
