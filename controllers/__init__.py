@@ -2,8 +2,10 @@
 from .asymmetric import passive_asymmetric
 from .convert import as_controller, gains_controller
 from .gains import GeneralGains
+from .io import load_controller, save_controller
 from .steering import relative_steering, steering_scale
 from .systems import close_loop, relative_steering_controller
 
-__all__ = ["GeneralGains", "as_controller", "close_loop", "gains_controller", "passive_asymmetric",
-           "relative_steering", "relative_steering_controller", "steering_scale"]
+__all__ = ["GeneralGains", "as_controller", "close_loop", "gains_controller", "load_controller",
+           "passive_asymmetric",
+           "relative_steering", "relative_steering_controller", "save_controller", "steering_scale"]

@@ -30,10 +30,18 @@ def save_controller(path, K: ct.StateSpace, *, method: str = "given", speed_m_s=
                          "theta = 1/V and schedule = 'affine in 1/V'), which Design.save writes")
     if not isinstance(K, ct.StateSpace):
         raise ModelError(f"{path}: expected a named control.StateSpace or a Design, got {type(K).__name__}")
+    if path.is_dir():
+        raise ModelError(f"{path}: is a directory; give a file name in it ending in .mat or .npz")
     if path.suffix not in (".mat", ".npz"):
         raise ModelError(f"{path}: expected a .mat or .npz file name")
     if not path.parent.is_dir():
         raise ModelError(f"{path}: the directory {path.parent} does not exist")
+    for key, names, n in (("inputs", list(K.input_labels), K.ninputs), ("outputs", list(K.output_labels), K.noutputs)):
+        # (python-control keeps one label per distinct name: 2 inputs named 'a' have labels ['a'])
+        dup = sorted({x for x in names if names.count(x) > 1}) or (names[:1] if len(names) != n else [])
+        if dup:
+            raise ModelError(f"{path}: the controller's {key} repeat a name ({n} {key}, distinct names {names}); each "
+                             "signal needs its own name (the file would be refused on load)")
     unnamed = [x for x in list(K.input_labels) + list(K.output_labels) if x.startswith(("u[", "y["))]
     if unnamed:
         raise ModelError(f"{path}: signals {unnamed} are not plant signal names (name the controller's inputs "
@@ -55,6 +63,14 @@ def save_controller(path, K: ct.StateSpace, *, method: str = "given", speed_m_s=
     for key, val in extra.items():
         if val is not None:
             data[key] = val
+    try:
+        _write(path, data)
+    except OSError as exc:
+        raise ModelError(f"{path}: cannot write it ({exc.strerror or exc})") from None
+    return path
+
+
+def _write(path, data):
     if path.suffix == ".mat":
         mat = dict(data)
         mat["inputs"] = np.array(data["inputs"], dtype=object)
@@ -69,7 +85,6 @@ def save_controller(path, K: ct.StateSpace, *, method: str = "given", speed_m_s=
             else:
                 flat[k] = np.array(v) if isinstance(v, (list, str)) else v
         np.savez(path, **flat)
-    return path
 
 
 def _text(x):

@@ -139,6 +139,11 @@ def compare(scorecards) -> Comparison:
     for c in cards:
         if not isinstance(c, Scorecard):
             raise ValueError(f"compare: {type(c).__name__} is not a scorecard; score it first with workbench.score")
+    bodies = {c.name: (c.description or {}).get("carbody") for c in cards}
+    if len(set(bodies.values()) - {None}) > 1:       # one vehicle's numbers are not another's
+        other = next(n for n, b in bodies.items() if b != bodies[cards[0].name])
+        raise ValueError(f"compare: {cards[0].name!r} is an {str(bodies[cards[0].name]).upper()} carbody and "
+                         f"{other!r} an {str(bodies[other]).upper()}; compare the scorecards of one carbody at a time")
     names = [c.name for c in cards]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:

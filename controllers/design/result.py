@@ -103,6 +103,9 @@ class Design:
         from pathlib import Path
 
         from ..io import save_controller
+        from plants import ModelError
+        if Path(path).is_dir():
+            raise ModelError(f"{path}: is a directory; give a file name in it, e.g. {Path(path) / (self.method + '.mat')}")
         cfg = self.problem.config if self.problem is not None else dict(self.info.get("vehicle") or {})
         K = self.controller
         if getattr(K, "scheduled", False):
