@@ -26,7 +26,7 @@ from ..ride import acceleration_psd
 from ..rootlocus import root_locus
 from ..scheduling import closed_model
 from ..scoring import damping_ratios, score
-from ..stability import spectral_abscissa
+from ..stability import UNSTABLE_TOL, spectral_abscissa
 from ..tracking import rms_tracking_error
 from .certificates import certificates, certificates_md
 from .comparison import bounds_md, comparison_md
@@ -115,13 +115,28 @@ def _figures(design, res, objs, study, figdir, name):
     if "tracking" in sec and objs["tracking"] is not None:
         put("tracking", plotting.plot_tracking({design.name: objs["tracking"]}))
     if "curving" in sec and objs["curving"] is not None:
-        Vc = np.linspace(0.5, study.speed_range[1], 60)
-        put("curving", plotting.plot_curving({design.name: steady_curving(model, Vc)}))
+        put("curving", _curving_figure(design, model, study))
     if "margins" in sec and objs["loops"]:
         put("loop", plotting.plot_loop(
             LOOP_W, {f"{a} {v / MPH:.0f} mph": siso_response(L, LOOP_W) for (a, v), L in objs["loops"].items()},
             title=f"{design.name}: each loop broken at its actuator"))
     return out
+
+
+def _curving_figure(design, model, study):
+    """Steady curving against speed, drawn only where the closed loop is stable, with the
+    passive vehicle (same parameters, no control) as a reference; the closed form of
+    Eqs. 10.2.18–20 is drawn (and cited) only for a thesis law on the LMO (relative
+    sensing through the D gains), the case it was derived for."""
+    Vc = np.linspace(0.5, study.speed_range[1], 60)
+    passive = {k: design.family[k] for k in ("params", "carbody", "truck", "yaw_secondary") if k in design.family}
+    is_passive = "controller" not in design.family and not any((model.config.get("gains") or {}).values())
+    thesis_law = design.synthesis is None and design.family.get("controller") is None
+    ref = None if is_passive else {"passive (same vehicle)": steady_curving(passive, Vc)}
+    stable = {design.name: spectral_abscissa(model, Vc) <= UNSTABLE_TOL}
+    return plotting.plot_curving({design.name: steady_curving(model, Vc)}, stable=stable, reference=ref,
+                                 closed_form=thesis_law and model.config["carbody"] == "lmo",
+                                 title=f"{design.name}: steady curving error")
 
 
 def hunting_branches(rl, model, *, n=4, max_hz=20.0):

@@ -456,7 +456,7 @@ def _curving_fig(curves, title):
     vals = {lab: closed_form_lmo(p, V, truck, D1, D7)[0] / (INCH * FT)
             for lab, (p, truck, D1, D7) in curves.items()}
     fig = plotting.line_figure([(V / FT, y, lab) for lab, y in vals.items()], xlabel="V [ft/s]",
-                               ylabel="y_b·R [in·ft]", title=title)
+                               ylabel="y_b·R [in·ft]", title=title + " (closed form, Eqs. 10.2.18–20)")
     return fig, vals
 
 
