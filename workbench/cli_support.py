@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 import warnings
@@ -34,8 +35,15 @@ class Terminated(BaseException):
 @contextmanager
 def interrupts_as_exceptions():
     """SIGINT → KeyboardInterrupt, SIGTERM → :class:`Terminated`; after the first
-    signal both are ignored, so a second one cannot cut the clean-up short."""
+    signal both are ignored, so a second one cannot cut the clean-up short.  A child
+    process forked meanwhile (a SLICOT call) inherits the handler until it installs its
+    own; a signal in that window ends the child at once and quietly (status 128 + signal),
+    not with the traceback of an exception raised in it."""
+    owner = os.getpid()
+
     def handler(signum, frame):
+        if os.getpid() != owner:                # a forked child: not the place for clean-up
+            os._exit(128 + signum)
         for s in (signal.SIGINT, signal.SIGTERM):
             signal.signal(s, signal.SIG_IGN)
         raise KeyboardInterrupt if signum == signal.SIGINT else Terminated

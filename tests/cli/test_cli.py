@@ -250,3 +250,20 @@ def test_slow_example_studies_parse():
     for name in SLOW_EXAMPLES:
         study = load_study(EXAMPLES / name)
         assert {d.synthesis.method for d in study.designs if d.synthesis is not None} >= {"fixed", "scheduled"}
+
+
+def test_a_child_killed_before_it_resets_the_handler_ends_quietly(capfd):
+    """A forked child (a SLICOT call) inherits railwb's SIGTERM handler until it installs its
+    own; SIGTERM in that window ends it with status 143 and no traceback (issue 16, 10)."""
+    import multiprocessing as mp
+    import time
+
+    from workbench.cli_support import interrupts_as_exceptions
+    with interrupts_as_exceptions():
+        proc = mp.get_context("fork").Process(target=time.sleep, args=(30,))
+        proc.start()
+        time.sleep(0.3)
+        proc.terminate()
+        proc.join(10)
+    assert proc.exitcode == 143
+    assert "Traceback" not in capfd.readouterr().err
