@@ -43,13 +43,14 @@ def _child(conn, name, args, kwargs):
         import slycot
         conn.send(("ok", getattr(slycot, name)(*args, **kwargs)))
     except Exception as exc:                                   # reported to the parent
-        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+        conn.send(("error", opt.error_text(exc)))             # one line, never empty
     finally:
         conn.close()
 
 
-def run_slicot(name, *args, time_limit_s: float = 60.0, **kwargs):
-    """Call ``slycot.<name>(*args)`` in a child process; kill it after ``time_limit_s``."""
+def run_slicot(name, *args, time_limit_s: float = 60.0, advice: str = "raise time_limit_s", **kwargs):
+    """Call ``slycot.<name>(*args)`` in a child process; kill it after ``time_limit_s``
+    (``advice``: what the time-out message tells the caller to do — only options it has)."""
     time_limit_s = opt.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
     ctx = mp.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
@@ -59,8 +60,8 @@ def run_slicot(name, *args, time_limit_s: float = 60.0, **kwargs):
     if not parent.poll(time_limit_s):
         proc.terminate()
         proc.join(1.0)
-        raise SynthesisError(f"{name} did not finish within {time_limit_s:g} s (SLICOT γ-iteration; see "
-                             "python-control issues #152/#367); raise time_limit_s or use method='bisection'")
+        raise SynthesisError(f"{name} did not finish within {time_limit_s:g} s (SLICOT; see "
+                             f"python-control issues #152/#367); {advice}")
     status, value = parent.recv()
     proc.join(1.0)
     if status != "ok":
@@ -108,12 +109,12 @@ def h2(problem, *, time_limit_s: float = 60.0, name: str = "H2") -> Design:
     return Design(K, "h2", problem, info, name=name)
 
 
-def _gamma_start(problem, sp, time_limit_s):
+def _gamma_start(problem, sp, time_limit_s, advice="raise time_limit_s"):
     """An achievable γ: the H∞ norm of the H2 design's closed loop (scaled plant)."""
     A, B, C, D = _zero_d22(sp)
     p = problem.partition
     Ak, Bk, Ck, Dk, _ = run_slicot("sb10hd", A.shape[0], B.shape[1], C.shape[0], p["nu"], p["ny"],
-                                   A, B, C, D, time_limit_s=time_limit_s)
+                                   A, B, C, D, time_limit_s=time_limit_s, advice=advice)
     return hinf_norm(*_scaled_closed_loop(sp, (Ak, Bk, Ck, Dk)), sweep=False)["slicot_ab13dd"]
 
 
@@ -154,10 +155,12 @@ def hinf(problem, *, method: str = "optimal", gamma_tol: float = 1e-2, time_limi
     p = problem.partition
     dims = (A.shape[0], B.shape[1], C.shape[0], p["nu"], p["ny"])
     t0 = time.perf_counter()
-    g_hi = 1.05 * _gamma_start(problem, sp, time_limit_s)
+    advice = "raise time_limit_s" + (" or use method='bisection'" if method == "optimal" else "")
+    g_hi = 1.05 * _gamma_start(problem, sp, time_limit_s, advice)
     note = None
     if method == "optimal":
-        out = run_slicot("sb10ad", *dims, g_hi, A, B, C, D, job=1, gtol=gamma_tol, time_limit_s=time_limit_s)
+        out = run_slicot("sb10ad", *dims, g_hi, A, B, C, D, job=1, gtol=gamma_tol, time_limit_s=time_limit_s,
+                         advice=advice)
         gamma_solver, (Ak, Bk, Ck, Dk) = float(out[0]), out[1:5]
         steps = None
         ok, why = _admissible(sp, (Ak, Bk, Ck, Dk), max(gamma_solver, 1e-300) * (1 + gamma_tol), norm=True)
