@@ -51,7 +51,7 @@ type = "h2"
 carbodies = ["lmo"]
 reduce = 0.01
 """
-H2 = "RC-LMO, H2 (100 mph, order 10)"
+H2 = "RC-LMO, H2 (100 mph, order"          # the reduced order is the design's, not fixed here
 
 
 @pytest.fixture(scope="module")
@@ -59,9 +59,9 @@ def small(tmp_path_factory):
     d = tmp_path_factory.mktemp("small")
     (d / "small.toml").write_text(SMALL)
     out = write_report(load_study(d / "small.toml"), d / "report")
-    return SimpleNamespace(md=(out / "report.md").read_text(),
-                           numbers={r["name"]: r for r in json.loads((out / "numbers.json").read_text())},
-                           study=load_study(d / "small.toml"))
+    numbers = {r["name"]: r for r in json.loads((out / "numbers.json").read_text())}
+    return SimpleNamespace(md=(out / "report.md").read_text(), numbers=numbers, study=load_study(d / "small.toml"),
+                           h2=next(n for n in numbers if n.startswith(H2)))
 
 
 def _comparison(md):
@@ -145,17 +145,16 @@ def test_design_unusable_in_curves_is_marked_wherever_it_is_ranked(small):
     the design study's −5e5 against 2033 in·ft): every mention of it in the comparison
     carries 'unusable in curves' and its factor; the passive vehicles are never marked."""
     from workbench.compare import UNUSABLE_CURVING_FACTOR
-    f = _factor(small, H2, "RC-LMO, passive")
+    f = _factor(small, small.h2, "RC-LMO, passive")
     assert f > 50 * UNUSABLE_CURVING_FACTOR
     cmp_ = _comparison(small.md)
-    mentions = [m.end() for m in re.finditer(re.escape(H2), cmp_)]
+    mentions = [m.end() for m in re.finditer(re.escape(small.h2), cmp_)]
     assert len(mentions) >= 4                                  # two table rows and the sentence
     for end in mentions:
         assert re.match(r"\s*((—\s*\*\*|\[)unusable in curves, \\?\|y_b·R\\?\| \S+ × passive|\(\S+ ×\))",
                         cmp_[end:]), cmp_[end:end + 80]          # row, sentence, or the sentence's list
-    printed = re.findall(r"unusable in curves, \\?\|y_b·R\\?\| (\S+) × passive", cmp_[cmp_.index(H2):])
+    printed = re.findall(r"unusable in curves, \\?\|y_b·R\\?\| (\S+) × passive", cmp_[cmp_.index(small.h2):])
     assert float(printed[0]) == pytest.approx(f, rel=5e-3)     # 3 significant digits
-    assert "best" not in cmp_ or "unusable" in cmp_
     for p in ("RC-LMO, passive", "RC-RPB, passive"):
         for m in re.finditer(re.escape(p), cmp_):
             assert not cmp_[m.end():m.end() + 30].lstrip(" —*[").startswith("unusable")
@@ -172,8 +171,8 @@ def test_compare_gives_the_factor_against_the_passive_scorecard(small):
     lmo = [r for r in small.numbers.values() if r["config"]["carbody"] == "lmo"]
     c = build(lmo, small.study)
     assert c.curving_factor[0]["RC-LMO, passive"] == pytest.approx(1.0, rel=1e-12)
-    assert c.curving_factor[0][H2] == pytest.approx(_factor(small, H2, "RC-LMO, passive"), rel=1e-12)
-    assert H2 in c.unusable(0) and "RC-LMO, passive" not in c.unusable(0)
+    assert c.curving_factor[0][small.h2] == pytest.approx(_factor(small, small.h2, "RC-LMO, passive"), rel=1e-12)
+    assert small.h2 in c.unusable(0) and "RC-LMO, passive" not in c.unusable(0)
     assert "Unusable in curves" in c.sentence(0)
 
 
@@ -187,10 +186,10 @@ def test_targets_say_unusable_in_curves(small, monkeypatch):
                                yaw_secondary="parallel"), synthesis=None if method is None else
                                SimpleNamespace(method=method))
 
-    study = SimpleNamespace(designs=[design("RC-LMO, passive", "none"), design(H2, "fixed", "fixed")],
+    study = SimpleNamespace(designs=[design("RC-LMO, passive", "none"), design(small.h2, "fixed", "fixed")],
                             speeds=small.study.speeds, certify_range=small.study.certify_range)
-    md = "\n".join(targets_mod.targets_md([small.numbers["RC-LMO, passive"], small.numbers[H2]], study))
-    f = _factor(small, H2, "RC-LMO, passive")
+    md = "\n".join(targets_mod.targets_md([small.numbers["RC-LMO, passive"], small.numbers[small.h2]], study))
+    f = _factor(small, small.h2, "RC-LMO, passive")
     got = re.findall(r"unusable in curves, \|y_b·R\| (\S+) × passive", md.replace("\\|", "|"))
     assert len(got) == 2 and all(float(x) == pytest.approx(f, rel=5e-3) for x in got)
     assert "**Unusable in curves** at 100 mph" in md and broken(md) == []
