@@ -255,3 +255,28 @@ def test_signal_during_a_report_ends_with_one_line_and_leaves_nothing(tmp_path, 
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == status and err == f"railwb: {words}\n"
     assert list(tmp_path.iterdir()) == []
+
+
+def test_two_designs_saved_under_one_file_name_are_refused_before_writing(tmp_path, baseline):
+    """Two whole-range fixed designs on one carbody would both be saved as
+    controllers/whole-range-fixed-lmo.mat (the second silently replacing the first): the
+    report refuses, naming both, and writes nothing."""
+    from types import SimpleNamespace
+
+    import control as ct
+
+    from plants import ModelError
+    from workbench.report.saved import controller_files
+    K = ct.ss([], [], [], [[1.0]], inputs=["dphi_rel"], outputs=["T_bc"], name="k")
+    fam = dict(params=baseline, carbody="lmo", truck="rc", yaw_secondary="parallel")
+    design = lambda name: SimpleNamespace(
+        name=name, bound=False, family=fam, controller={"type": "fixed"},
+        synthesis=SimpleNamespace(controller=K, method="fixed", speed_m_s=None,
+                                  info={"per_speed": [{"speed_m_s": 44.7}]}))
+    with pytest.raises(ModelError, match=r"'fixed A' and 'fixed B' would both be saved as "
+                                         r"controllers/whole-range-fixed-lmo\.mat"):
+        controller_files(SimpleNamespace(designs=[design("fixed A"), design("fixed B")]), tmp_path)
+    assert not (tmp_path / "controllers").exists()
+    files = controller_files(SimpleNamespace(designs=[design("fixed A")]), tmp_path)
+    assert files == {"fixed A": "controllers/whole-range-fixed-lmo.mat"}
+    assert (tmp_path / files["fixed A"]).is_file()

@@ -27,36 +27,52 @@ def controller_of(design):
     return K, design.controller.get("type", "gains"), None, extra
 
 
+def _file_names(design, got) -> list:
+    """The report-relative paths a design's controller is saved under (none: no file)."""
+    carbody = design.family["carbody"]
+    if getattr(getattr(design.synthesis, "controller", None), "scheduled", False):
+        return [f"controllers/whole-range-scheduled-{carbody}-vertex{k}.mat" for k in (1, 2)]
+    if got is None:
+        return []
+    return [f"controllers/whole-range-fixed-{carbody}.mat" if got[1] == "fixed"
+            else f"controllers/{slug(design.name)}.mat"]
+
+
 def controller_files(study, out_dir) -> dict:
     """Write every design's controller under ``out_dir/controllers``; {design name: path or
     [paths]}.  The whole-range designs get the names external checks look for:
     ``whole-range-fixed-<carbody>.mat`` and ``whole-range-scheduled-<carbody>-vertex1/2.mat``
-    (each vertex with ``theta`` = 1/V, s/m, and ``schedule = "affine in 1/V"``)."""
+    (each vertex with ``theta`` = 1/V, s/m, and ``schedule = "affine in 1/V"``).  Two
+    designs that would land on one file (e.g. two whole-range designs of one kind on one
+    carbody) are refused, naming both, before anything is written."""
     from controllers.design import SCHEDULE_RULE
     from controllers.io import save_controller
-    files = {}
-    folder = out_dir / "controllers"
+    from plants import ModelError
+    plan, owner = [], {}
     for d in study.designs:
-        cfg = dict(carbody=d.family["carbody"], truck=d.family["truck"], yaw_secondary=d.family["yaw_secondary"])
         inner = getattr(d.synthesis, "controller", None)
+        got = None if getattr(inner, "scheduled", False) else controller_of(d)
+        rels = _file_names(d, got)
+        for rel in rels:
+            if rel in owner:
+                raise ModelError(f"designs {owner[rel]!r} and {d.name!r} would both be saved as {rel}; "
+                                 "keep one whole-range design of each kind per carbody in a study")
+            owner[rel] = d.name
+        if rels:
+            plan.append((d, inner, got, rels))
+    files = {}
+    if plan:
+        (out_dir / "controllers").mkdir(exist_ok=True)
+    for d, inner, got, rels in plan:
+        cfg = dict(carbody=d.family["carbody"], truck=d.family["truck"], yaw_secondary=d.family["yaw_secondary"])
         if getattr(inner, "scheduled", False):
-            folder.mkdir(exist_ok=True)
-            paths = []
             # vertex 1: the low speed (θ large), vertex 2: the high speed
-            for k, (theta, K) in enumerate(sorted(zip(inner.theta, inner.vertices), key=lambda t: -t[0]), start=1):
-                rel = f"controllers/whole-range-scheduled-{cfg['carbody']}-vertex{k}.mat"
+            for rel, (theta, K) in zip(rels, sorted(zip(inner.theta, inner.vertices), key=lambda t: -t[0])):
                 save_controller(out_dir / rel, K, method="scheduled", speed_m_s=list(inner.speed_range_m_s),
                                 theta=theta, schedule=SCHEDULE_RULE, **cfg)
-                paths.append(rel)
-            files[d.name] = paths
-            continue
-        got = controller_of(d)
-        if got is None:
+            files[d.name] = rels
             continue
         K, method, speed, extra = got
-        folder.mkdir(exist_ok=True)
-        rel = (f"controllers/whole-range-fixed-{cfg['carbody']}.mat" if method == "fixed"
-               else f"controllers/{slug(d.name)}.mat")
-        save_controller(out_dir / rel, K, method=method, speed_m_s=speed, **cfg, **extra)
-        files[d.name] = rel
+        save_controller(out_dir / rels[0], K, method=method, speed_m_s=speed, **cfg, **extra)
+        files[d.name] = rels[0]
     return files
