@@ -2,12 +2,12 @@
 the batched Monte Carlo (issue 11).
 
 Prints, in one run and against baselines measured in the same run:
- (a) workbench.certify.certify over a speed interval (LMI solve, numpy re-check and its
+ (a) workbench.certificates.certify.certify over a speed interval (LMI solve, numpy re-check and its
      own 200-point grid included) for a few closed loops;
  (b) the dense-grid eigenvalue check of the same closed loop: system_matrix at N_GRID
      speeds and one batched numpy.linalg.eigvals (the model is assembled once, not timed);
      the ratio (a)/(b) — the certificate proves every speed, the grid only its points;
- (c) workbench.robustness.robustness: samples/s, against a loop that assembles each sample
+ (c) workbench.certificates.robustness.robustness: samples/s, against a loop that assembles each sample
      with plants.assemble and calls eigvals (timed on N_NAIVE samples);
  (d) synthesis times of the whole-range designs on RC-LMO (the fixed structured law tuned
      over a speed grid; the scheduled LPV controller), each against a single-speed H2
@@ -28,8 +28,8 @@ import numpy as np
 import plants
 from plants.realization import system_matrix
 from workbench import as_model
-from workbench.certify import certify
-from workbench.robustness import robustness
+from workbench.certificates.certify import certify
+from workbench.certificates.robustness import robustness
 from timing import best
 
 N_GRID = 2000
@@ -113,7 +113,7 @@ def scheduled_rpb(p):
 
     from controllers.design import ScheduledController
     from controllers.io import load_controller
-    from workbench.scheduling import system_matrices
+    from workbench.closedloop import closed_loop
     path = "reports/designs/controllers/whole-range-scheduled-rpb-vertex{}.mat"
     S = ScheduledController([(float(scipy.io.loadmat(path.format(v))["theta"].squeeze()),
                               load_controller(path.format(v))) for v in (1, 2)])
@@ -121,7 +121,7 @@ def scheduled_rpb(p):
     print("\n(e) the committed scheduled RC-RPB controller over 10-600 ft/s (44-state closed loop)")
     tp, c = best(lambda: certify(fam, S, rng, lyapunov="piecewise"))
     V = np.linspace(*rng, N_GRID)
-    tb, lam = best(lambda: np.linalg.eigvals(system_matrices(fam, S, V)))
+    tb, lam = best(lambda: np.linalg.eigvals(closed_loop(fam, S).system_matrices(V)))
     print(f"piecewise (Lyapunov equations): {'certified' if c.certified else 'not certified'} over "
           f"{len(c.breakpoints_m_s) - 1} pieces, margin {c.min_margin:.3g}, {tp:.3f} s vs eigenvalues at {N_GRID} "
           f"speeds {tb:.3f} s ({tp / tb:.2f}x); grid max Re {lam.real.max():.4g} 1/s")

@@ -1,6 +1,6 @@
 """Benchmark: scoring a design's closed-loop stability over 600 speeds (issue 10).
 
-Prints, in one run, the time of workbench.scoring.stability_over_range (system matrices
+Prints, in one run, the time of workbench.analysis.scorecard.stability_over_range (system matrices
 at 600 speeds, one batched eigenvalue call, least damping, crossings refined by Brent)
 against the raw batched numpy.linalg.eigvals of the same 600 closed-loop matrices
 (assembled beforehand, not timed), for a passive vehicle, a thesis law and designed
@@ -16,7 +16,7 @@ from controllers.design import DesignProblem, h2, loop_shaping, reduce_order
 from plants.realization import system_matrix
 from timing import best
 from workbench import as_model
-from workbench.scoring import speed_row, stability_over_range
+from workbench.analysis.scorecard import speed_row, stability_over_range
 
 N = 600
 

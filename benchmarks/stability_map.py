@@ -16,7 +16,7 @@ import numpy as np
 import plants
 import workbench
 from plants.realization import system_matrix
-from workbench.sweep import stack_models
+from workbench.analysis.sweep import stack_models
 
 N_EPS, N_V, SAMPLE = 200, 500, 400
 

@@ -3,9 +3,16 @@ from .asymmetric import passive_asymmetric
 from .convert import as_controller, gains_controller
 from .gains import GeneralGains
 from .io import load_controller, save_controller
+from .protocol import Controller, FixedController, controller
+from .scheduled import SCHEDULE_RULE, ScheduledController
 from .steering import relative_steering, steering_scale
 from .systems import close_loop, relative_steering_controller
 
-__all__ = ["GeneralGains", "as_controller", "close_loop", "gains_controller", "load_controller",
-           "passive_asymmetric",
+from plants.moved import register_moved
+
+register_moved({"controllers.design.lpv": "controllers.design.lpv_synthesis",
+                "controllers.design.schedule": "controllers.scheduled"})
+
+__all__ = ["Controller", "FixedController", "GeneralGains", "SCHEDULE_RULE", "ScheduledController", "as_controller",
+           "close_loop", "controller", "gains_controller", "load_controller", "passive_asymmetric",
            "relative_steering", "relative_steering_controller", "save_controller", "steering_scale"]

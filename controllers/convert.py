@@ -18,6 +18,8 @@ import numpy as np
 from plants import ModelError
 from plants.control_law import GAIN_NAMES, gain_vector
 
+from .scheduled import ScheduledController
+
 #: relative-sensing gain pairs: (gain, its pair, actuator, sensor kind)
 _RELATIVE = (("D1", "D2", "T_bc", "dy_rel"), ("D3", "D4", "T_bc", "dv_rel"),
              ("D5", "D6", "T_bc", "da_rel"), ("D7", "D8", "F_bc", "dphi_rel"),
@@ -63,7 +65,7 @@ def as_controller(obj) -> ct.StateSpace:
                          "plant's states, the rail ahead included): no vehicle can carry it; its numbers are in "
                          "Design.info")
     K = getattr(obj, "controller", obj)
-    if getattr(K, "scheduled", False):
+    if isinstance(K, ScheduledController):
         raise ModelError("this controller is scheduled on the speed: take controller(speed) at one speed, "
                          "or score it with workbench.score(...)")
     if isinstance(K, ct.TransferFunction):

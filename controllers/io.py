@@ -18,16 +18,32 @@ from plants import ModelError
 _META = ("carbody", "truck", "yaw_secondary", "method", "schedule")
 
 
-def save_controller(path, K: ct.StateSpace, *, method: str = "given", speed_m_s=None, carbody=None,
-                    truck=None, yaw_secondary=None, **extra) -> Path:
-    """Write ``K`` (a named ``control.StateSpace``, or a :class:`Design` holding one) to
-    ``path`` (.mat or .npz).  Refused: unnamed signals (``u[0]``), non-finite matrices, a
-    scheduled controller (save its vertices, each with ``theta``), a missing directory."""
+def vertex_paths(path) -> list:
+    """The two files a scheduled controller saved as ``path`` is written to:
+    ``<stem>-vertex1<suffix>`` (the low speed, θ = 1/V large) and ``-vertex2``."""
     path = Path(path)
-    K = getattr(K, "controller", K) if not isinstance(K, ct.StateSpace) else K
-    if getattr(K, "scheduled", False):
-        raise ModelError(f"{path}: a scheduled controller is saved as its vertex controllers (one file each, with "
-                         "theta = 1/V and schedule = 'affine in 1/V'), which Design.save writes")
+    return [path.with_name(f"{path.stem}-vertex{k}{path.suffix}") for k in (1, 2)]
+
+
+def save_controller(path, K, *, method: str = "given", speed_m_s=None, carbody=None,
+                    truck=None, yaw_secondary=None, **extra):
+    """Write ``K`` (a named ``control.StateSpace``, a :class:`Design` holding one, or any
+    :class:`controllers.protocol.Controller`) to ``path`` (.mat or .npz); returns the path.
+    A scheduled controller is written as its two vertex files (:func:`vertex_paths`), each
+    with ``theta`` = 1/V (s/m), ``schedule`` and the schedule's ``speed_m_s`` range; returns
+    both paths.  Refused: unnamed signals (``u[0]``), non-finite matrices, a missing
+    directory."""
+    path = Path(path)
+    if not isinstance(K, ct.StateSpace):
+        from .protocol import controller
+        ctrl = controller(K)
+        if ctrl.scheduled:
+            vertices = sorted(zip(ctrl.theta, ctrl.vertices), key=lambda t: -t[0])   # low speed first
+            return [save_controller(p, Kv, method=method, speed_m_s=list(ctrl.speed_range_m_s), carbody=carbody,
+                                    truck=truck, yaw_secondary=yaw_secondary, theta=theta,
+                                    schedule=ctrl.meta["schedule"], **extra)
+                    for p, (theta, Kv) in zip(vertex_paths(path), vertices)]
+        K = ctrl.system
     if not isinstance(K, ct.StateSpace):
         raise ModelError(f"{path}: expected a named control.StateSpace or a Design, got {type(K).__name__}")
     if path.is_dir():

@@ -9,6 +9,10 @@ from .model import Output, SecondOrderModel
 from .params import VehicleParams
 from .plant import FrequencyResponse, Plant
 from .presets import PRESETS, thesis_baseline, thesis_example_vehicle, thesis_riw_baseline
+from .moved import register_moved
+
+register_moved({"plants.loops": "plants.numerics.stability_margins", "plants.lti": "plants.numerics.lti_response",
+                "plants.reduction": "plants.numerics.reduction"})
 
 __all__ = [
     "CARBODIES", "TRUCKS", "YAW_SECONDARIES", "GAIN_NAMES", "GAIN_UNITS",

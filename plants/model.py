@@ -43,7 +43,7 @@ class Output:
       equations carry +m·V²/R: m(ÿ + a_track) = F gives m ÿ = F + m V²/R.
 
     Relative sensors read no such bias (their geometric offsets on a curved track come
-    from their rows, see :func:`workbench.curving.curving_loads`).
+    from their rows, see :func:`workbench.analysis.curving.curving_loads`).
     """
 
     name: str

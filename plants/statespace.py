@@ -30,7 +30,7 @@ from . import delays
 from .delays import auto_order, cascade, pade_delay
 from .errors import ModelError, SignalError
 from .realization import first_order
-from .reduction import balanced_realization, balanced_truncation, error_bound, truncate
+from plants.numerics.reduction import balanced_realization, balanced_truncation, error_bound, truncate
 
 _TOL = 1e-12
 
@@ -105,8 +105,8 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         Rail centreline position (m) at the leading axle, or its rate (m/s).
     reduced_order : int, optional
         Return the balanced truncation of this order instead
-        (:func:`plants.reduction.balanced_truncation`): poles with Re ≥
-        −``plants.reduction.STABILITY_MARGIN`` (1e-6 rad/s; e.g. the ``v_rf``
+        (:func:`plants.numerics.reduction.balanced_truncation`): poles with Re ≥
+        −``plants.numerics.reduction.STABILITY_MARGIN`` (1e-6 rad/s; e.g. the ``v_rf``
         integrator) are kept exactly, the stable part is
         truncated; the result carries ``hankel_singular_values``, ``error_bound``
         (2·Σ discarded σ, an H∞ bound against this full system, in each output's

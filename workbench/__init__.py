@@ -1,40 +1,104 @@
-"""Analyses of the workbench: what we ask of a vehicle model (and of any controller on it).
+"""The workbench: what we ask of a vehicle model and of any controller on it.
 
-Every analysis returns a result object (arrays, numbers, units in the field
-names) with ``.to_dict()``; none draws — see :mod:`workbench.plotting`.
+Three jobs, three folders: :mod:`workbench.analysis` (modes, stability, maps, root loci,
+ride, tracking, curving, power, margins, the scorecard and the comparison of designs),
+:mod:`workbench.certificates` (proofs over speed and parameter ranges) and
+:mod:`workbench.app` (study files, the command line, the report).  All of them take a
+:class:`ClosedLoop` (:mod:`workbench.closedloop`): a vehicle family and one controller.
+
+Every analysis returns a result object (arrays, numbers, units in the field names) with
+``.to_dict()``; none draws — see :mod:`workbench.app.plotting`.  The names below are
+imported on first use (PEP 562), so ``import workbench`` — and the start-up of the
+``railwb`` command, before it can handle Ctrl-C — costs nothing until one is asked for.
 """
-from .certified_bound import CertifiedBound, largest_certified
-from .certify import Certificate, certify
-from .compare import Comparison, compare
-from .curving import SteadyCurving, closed_form_lmo, steady_curving
-from .effort import ActuatorEffort, actuator_rms
-from .family import as_model
-from .maps import StabilityMap, stability_map
-from .margins import (
-    LoopMargins,
-    MultiLoopDiskMargin,
-    broken_loop,
-    loop_margins,
-    multiloop_disk_margin,
-)
-from .modes import Mode, modes
-from .power import ControlPower, control_power
-from .ride import AccelerationPSD, RideIndices, acceleration_psd, rail_psd, ride_indices
-from .ride_goals import RideGoal, load_ride_goal
-from .robustness import RobustnessResult, robustness
-from .rootlocus import RootLocus, root_locus, siso_loop, track_branches
-from .scoring import Scorecard, score
-from .stability import CriticalSpeeds, critical_speeds, least_damped, spectral_abscissa
-from .summary import DesignSummary, design_summary
-from .tracking import TrackingError, rms_tracking_error
+import importlib
 
-__all__ = [
-    "AccelerationPSD", "ActuatorEffort", "Certificate", "CertifiedBound", "Comparison", "ControlPower",
-    "CriticalSpeeds", "DesignSummary", "LoopMargins", "Mode", "MultiLoopDiskMargin", "RideGoal", "RideIndices",
-    "RobustnessResult", "RootLocus", "Scorecard", "StabilityMap", "SteadyCurving", "TrackingError",
-    "acceleration_psd", "actuator_rms", "as_model", "broken_loop", "certify", "closed_form_lmo", "compare",
-    "control_power", "critical_speeds", "design_summary", "largest_certified", "least_damped", "load_ride_goal",
-    "loop_margins", "modes", "multiloop_disk_margin", "rail_psd", "ride_indices", "rms_tracking_error",
-    "robustness", "root_locus", "score", "siso_loop", "spectral_abscissa", "stability_map", "steady_curving",
-    "track_branches",
-]
+from plants.moved import register_moved
+
+#: public name → the module that defines it
+_EXPORTS = {
+    'Comparison': 'workbench.analysis.compare',
+    'compare': 'workbench.analysis.compare',
+    'SteadyCurving': 'workbench.analysis.curving',
+    'closed_form_lmo': 'workbench.analysis.curving',
+    'steady_curving': 'workbench.analysis.curving',
+    'ActuatorEffort': 'workbench.analysis.effort',
+    'actuator_rms': 'workbench.analysis.effort',
+    'StabilityMap': 'workbench.analysis.maps',
+    'stability_map': 'workbench.analysis.maps',
+    'LoopMargins': 'workbench.analysis.margins',
+    'MultiLoopDiskMargin': 'workbench.analysis.margins',
+    'broken_loop': 'workbench.analysis.margins',
+    'loop_margins': 'workbench.analysis.margins',
+    'multiloop_disk_margin': 'workbench.analysis.margins',
+    'Mode': 'workbench.analysis.modes',
+    'modes': 'workbench.analysis.modes',
+    'ControlPower': 'workbench.analysis.power',
+    'control_power': 'workbench.analysis.power',
+    'AccelerationPSD': 'workbench.analysis.ride',
+    'RideIndices': 'workbench.analysis.ride',
+    'acceleration_psd': 'workbench.analysis.ride',
+    'rail_psd': 'workbench.analysis.ride',
+    'ride_indices': 'workbench.analysis.ride',
+    'RideGoal': 'workbench.analysis.ride_goals',
+    'load_ride_goal': 'workbench.analysis.ride_goals',
+    'RootLocus': 'workbench.analysis.rootlocus',
+    'root_locus': 'workbench.analysis.rootlocus',
+    'siso_loop': 'workbench.analysis.rootlocus',
+    'track_branches': 'workbench.analysis.rootlocus',
+    'Scorecard': 'workbench.analysis.scorecard',
+    'score': 'workbench.analysis.scorecard',
+    'CriticalSpeeds': 'workbench.analysis.stability',
+    'critical_speeds': 'workbench.analysis.stability',
+    'least_damped': 'workbench.analysis.stability',
+    'spectral_abscissa': 'workbench.analysis.stability',
+    'DesignSummary': 'workbench.analysis.summary',
+    'design_summary': 'workbench.analysis.summary',
+    'TrackingError': 'workbench.analysis.tracking',
+    'rms_tracking_error': 'workbench.analysis.tracking',
+    'CertifiedBound': 'workbench.certificates.certified_bound',
+    'largest_certified': 'workbench.certificates.certified_bound',
+    'Certificate': 'workbench.certificates.certify',
+    'certify': 'workbench.certificates.certify',
+    'RobustnessResult': 'workbench.certificates.robustness',
+    'robustness': 'workbench.certificates.robustness',
+    'ClosedLoop': 'workbench.closedloop',
+    'closed_loop': 'workbench.closedloop',
+    'as_model': 'workbench.family',
+}
+
+__all__ = sorted(_EXPORTS)
+
+#: modules of the flat layout before 0.2 → where they live now (importable, with a
+#: DeprecationWarning, for one release)
+register_moved({
+    "workbench.scoring": "workbench.analysis.scorecard",
+    "workbench.scheduling": "workbench.certificates.synthesis",
+    "workbench.lpv": "workbench.certificates.affine",
+    "workbench.plotting": "workbench.app.plotting",
+    "workbench.study": "workbench.app.study",
+    "workbench.report": "workbench.app.report",
+    "workbench.cli": "workbench.app.cli",
+    **{f"workbench.{m}": f"workbench.analysis.{m}" for m in (
+        "curving", "effort", "maps", "margins", "modes", "power", "response", "ride", "ride_goals",
+        "rootlocus", "stability", "summary", "sweep", "tracking", "weighting")},
+    **{f"workbench.{m}": f"workbench.certificates.{m}" for m in (
+        "certified_bound", "lyapunov", "piecewise")},
+})
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(_EXPORTS[name]), name)
+        globals()[name] = value
+        return value
+    try:                                          # a subpackage: workbench.analysis, …
+        return importlib.import_module(f"{__name__}.{name}")
+    except ModuleNotFoundError as exc:
+        if exc.name != f"{__name__}.{name}":
+            raise
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -3,12 +3,12 @@ shaping, LQR (a bound), Kalman/LQG, H2 and H∞; every design returns a :class:`
 from .classical import loop_shaping
 from .fixed import fixed_structured, structured_law
 from .hinf import SynthesisError, h2, hinf
-from .lpv import scheduled
+from .lpv_synthesis import scheduled
 from .lqg import kalman, lqg, lqr
 from .problem import DesignProblem
 from .reduce import reduce_order
 from .result import Design
-from .schedule import SCHEDULE_RULE, ScheduledController
+from ..scheduled import SCHEDULE_RULE, ScheduledController
 from .weights import DesignWeights, weights_from
 
 __all__ = ["SCHEDULE_RULE", "Design", "DesignProblem", "DesignWeights", "ScheduledController",

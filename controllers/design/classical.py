@@ -6,7 +6,7 @@ a wash-out (ω_w: zero static gain, so steady curving is that of the passive veh
 and a lead (a > 1) or lag (a < 1) centred on the stated crossover ω_c.  For each lead
 ratio a and sign, the gain k puts the loop's gain crossover at ω_c (|L(jω_c)| = 1, the
 loop broken at the first truck's actuator with the other trucks' loops closed); the
-margins of every loop are then computed (:func:`plants.loops.siso_margins`, refined
+margins of every loop are then computed (:func:`plants.numerics.stability_margins.siso_margins`, refined
 crossings, the limits ω = 0 and ∞ included) and the candidate that best meets the
 specification — GM ≥ 6 dB both sides and PM ≥ 45° at each actuator — is kept.  The loop
 is the vehicle's actuator-to-sensor path, which holds no delay, so these margins are
@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from plants import ModelError
-from plants.loops import return_ratio, siso_margins
+from plants.numerics.stability_margins import return_ratio, siso_margins
 
 from . import options as opt
 from . import signals

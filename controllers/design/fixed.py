@@ -20,7 +20,7 @@ Tuning (multi-model, scipy Nelder–Mead in log-gains from a grid of starts):
 
 Inside the loop the margins use the vehicle's delay-free actuator-to-sensor response on a
 frequency grid (cheap); the returned design's margins are recomputed exactly
-(:func:`plants.loops.siso_margins`, refined crossings) and its H2 costs by two paths.
+(:func:`plants.numerics.stability_margins.siso_margins`, refined crossings) and its H2 costs by two paths.
 """
 from __future__ import annotations
 
@@ -33,8 +33,8 @@ from scipy.optimize import minimize
 import plants
 from plants import ModelError
 from plants.feedback import close
-from plants.loops import multiloop_alpha, return_ratio, siso_margins
-from plants.lti import Response
+from plants.numerics.stability_margins import multiloop_alpha, return_ratio, siso_margins
+from plants.numerics.lti_response import Response
 from plants.realization import system_matrix
 from plants.units import speed_to_si
 
@@ -113,7 +113,7 @@ class _Tuner:
     def margins(self, K):
         """Worst over design speeds and loops, on the frequency grid: (upper GM dB, lower GM
         dB below, |PM| deg, multi-loop disk α); inf where a loop has no such crossing."""
-        from plants.loops import mu_upper
+        from plants.numerics.stability_margins import mu_upper
         Kw = Response(*(np.asarray(x) for x in (K.A, K.B, K.C, K.D)))(self.omega)     # (nω, nu, ny)
         gu = gl = pm = mm = np.inf
         I = np.eye(self.n_u)

@@ -13,7 +13,7 @@ import scipy.linalg as sl
 from scipy.optimize import minimize_scalar
 
 from plants import ModelError
-from plants.lti import Response
+from plants.numerics.lti_response import Response
 
 
 def closed_loop(blocks, Ak, Bk, Ck, Dk):

@@ -107,14 +107,4 @@ class Design:
         if Path(path).is_dir():
             raise ModelError(f"{path}: is a directory; give a file name in it, e.g. {Path(path) / (self.method + '.mat')}")
         cfg = self.problem.config if self.problem is not None else dict(self.info.get("vehicle") or {})
-        K = self.controller
-        if getattr(K, "scheduled", False):
-            from .schedule import SCHEDULE_RULE
-            path = Path(path)
-            out = []
-            for k, (theta, Kv) in enumerate(sorted(zip(K.theta, K.vertices), key=lambda t: -t[0]), start=1):
-                out.append(save_controller(path.with_name(f"{path.stem}-vertex{k}{path.suffix}"), Kv,
-                                           method=self.method, speed_m_s=list(K.speed_range_m_s), theta=theta,
-                                           schedule=SCHEDULE_RULE, **cfg))
-            return out
-        return save_controller(path, K, method=self.method, speed_m_s=self.speed_m_s, **cfg)
+        return save_controller(path, self.controller, method=self.method, speed_m_s=self.speed_m_s, **cfg)

@@ -10,8 +10,8 @@ import pytest
 
 import plants
 import workbench
-from workbench.cli import main
-from workbench.study import DEFAULT_STUDY, StudyError, load_study
+from workbench.app.cli import main
+from workbench.app.study import DEFAULT_STUDY, StudyError, load_study
 from conftest import FT, MPH
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -216,7 +216,7 @@ def test_debug_anywhere_shows_the_traceback(argv):
 
 
 def test_ctrl_c_and_warnings_are_one_line(capsys, monkeypatch, tmp_path):
-    import workbench.cli as cli
+    import workbench.app.cli as cli
 
     def interrupted(args):
         raise KeyboardInterrupt
@@ -258,7 +258,7 @@ def test_a_child_killed_before_it_resets_the_handler_ends_quietly(capfd):
     import multiprocessing as mp
     import time
 
-    from workbench.cli_support import interrupts_as_exceptions
+    from workbench.app.cli_support import interrupts_as_exceptions
     with interrupts_as_exceptions():
         proc = mp.get_context("fork").Process(target=time.sleep, args=(30,))
         proc.start()

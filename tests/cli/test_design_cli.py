@@ -6,8 +6,9 @@ import json
 import numpy as np
 import pytest
 
+import controllers
 from controllers.io import load_controller
-from workbench.cli import main
+from workbench.app.cli import main
 
 STUDY = """[study]
 speeds = ["100 mph"]
@@ -102,7 +103,7 @@ def test_two_designs_with_one_file_name_are_refused(tmp_path, capsys, body, key,
 
 def test_design_output_goes_through_a_temporary_directory(tmp_path, capsys, monkeypatch):
     """A failure while writing leaves no partial controllers/ and no temporary directory."""
-    import workbench.report.saved as saved
+    import workbench.app.report.saved as saved
     real = saved.controller_files
     calls = []
 
@@ -122,7 +123,7 @@ def test_lone_vertex_file_is_refused_and_the_pair_scores_like_the_scheduled_law(
     """A vertex of the scheduled RPB law scored alone is another (unstable) controller; the
     two vertex files are one scheduled controller, whose scorecard at 100 mph is the
     committed report's 'RC-RPB, whole-range scheduled' row (a_w 0.2099, TE 0.07632 in, 0.915 hp)."""
-    from workbench.study import load_study
+    from workbench.app.study import load_study
     for k in (1, 2):
         shutil.copy(SAVED / f"whole-range-scheduled-rpb-vertex{k}.mat", tmp_path)
     code, _, err = _run(tmp_path, '[[controllers]]\ntype = "file"\nfile = "whole-range-scheduled-rpb-vertex1.mat"\n',
@@ -132,8 +133,8 @@ def test_lone_vertex_file_is_refused_and_the_pair_scores_like_the_scheduled_law(
     (tmp_path / "p.toml").write_text(HEAD.format(cb="rpb") + '[[controllers]]\ntype = "file"\nfile = '
                                      '["whole-range-scheduled-rpb-vertex1.mat", "whole-range-scheduled-rpb-vertex2.mat"]\n')
     d = load_study(tmp_path / "p.toml").designs[0]
-    assert getattr(d.synthesis.controller, "scheduled", False)
-    from workbench.scoring import score
+    assert controllers.controller(d.synthesis).scheduled
+    from workbench.analysis.scorecard import score
     row = score(d.family, speeds=["100 mph"], speed_range=("10 ft/s", "600 ft/s"), margins=False).rows[0]
     assert row["stable"]
     assert max(row["rms_te_m"].values()) / 0.0254 == pytest.approx(0.07632, abs=5e-5)
@@ -143,12 +144,12 @@ def test_lone_vertex_file_is_refused_and_the_pair_scores_like_the_scheduled_law(
 def test_thesis_law_file_is_scored_on_its_own_vehicle(tmp_path, capsys):
     """The asymmetric κ file carries its vehicle (params_si): TE 0.0641 in at 100 mph on it
     (0.0673 on the default vehicle, the old silent answer); a table's other vehicle is refused."""
-    from workbench.study import load_study
+    from workbench.app.study import load_study
     shutil.copy(SAVED / "rc-lmo-asymmetric-kappa-0.25-0.5.mat", tmp_path)
     (tmp_path / "k.toml").write_text(HEAD.format(cb="lmo") + '[[controllers]]\ntype = "file"\n'
                                      'file = "rc-lmo-asymmetric-kappa-0.25-0.5.mat"\n')
     d = load_study(tmp_path / "k.toml").designs[0]
-    from workbench.scoring import score
+    from workbench.analysis.scorecard import score
     row = score(d.family, speeds=["100 mph"], speed_range=("1 m/s", "150 m/s"), margins=False).rows[0]
     te = max(row["rms_te_m"].values()) / 0.0254
     assert te == pytest.approx(0.0641, abs=5e-5)
@@ -201,7 +202,7 @@ def test_bad_design_inputs_are_one_line_naming_the_key(tmp_path, capsys, body, w
 
 
 def test_frequencies_with_units_in_study_files(tmp_path, capsys):
-    from workbench.study import load_study
+    from workbench.app.study import load_study
     (tmp_path / "s.toml").write_text(HEAD.format(cb="lmo") + '[[controllers]]\ntype = "loop_shaping"\n'
                                      'crossover_hz = "2 Hz"\nwashout_hz = "50 mHz"\n')
     d = load_study(tmp_path / "s.toml").designs[0]
@@ -226,7 +227,7 @@ def test_json_is_strict_and_margins_are_printed_for_every_design(tmp_path, capsy
 def test_emit_converts_nan_and_inf_by_one_rule(capsys):
     import argparse
 
-    from workbench.cli_support import emit
+    from workbench.app.cli_support import emit
     emit(argparse.Namespace(json=True), {"a": float("nan"), "b": [float("inf"), -np.inf, np.float64(1.5)],
                                          "c": np.array([np.nan, 2.0])}, "")
     assert _strict(capsys.readouterr().out) == {"a": None, "b": ["inf", "-inf", 1.5], "c": [None, 2.0]}

@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from workbench.report.claims import compute_claims
-from workbench.report.thesis_figures import FIGURES
+from workbench.app.report.claims import compute_claims
+from workbench.app.report.thesis_figures import FIGURES
 
 REPORT = Path(__file__).resolve().parents[2] / "reports" / "thesis_replication"
 #: Relative tolerance for drift.  Critical speeds come from root finding to 0.01 m/s

@@ -12,9 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from workbench.cli import main
-from workbench.report import MARKER, ReportExistsError, ReportPathError, render, write_report
-from workbench.study import load_study
+from workbench.app.cli import main
+from workbench.app.report import MARKER, ReportExistsError, ReportPathError, write_report
+from workbench.app.report import render
+from workbench.app.study import load_study
 from conftest import FT
 from gfm_tables import broken, table_after
 
@@ -266,7 +267,7 @@ def test_two_designs_saved_under_one_file_name_are_refused_before_writing(tmp_pa
     import control as ct
 
     from plants import ModelError
-    from workbench.report.saved import controller_files
+    from workbench.app.report.saved import controller_files
     K = ct.ss([], [], [], [[1.0]], inputs=["dphi_rel"], outputs=["T_bc"], name="k")
     fam = dict(params=baseline, carbody="lmo", truck="rc", yaw_secondary="parallel")
     design = lambda name: SimpleNamespace(

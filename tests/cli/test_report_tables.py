@@ -14,9 +14,9 @@ import pytest
 
 import plants
 import workbench
-from workbench.report import write_report
-from workbench.report import targets as targets_mod
-from workbench.study import load_study
+from workbench.app.report import write_report
+from workbench.app.report import targets as targets_mod
+from workbench.app.study import load_study
 from gfm_tables import broken, tables
 from conftest import INCH, MPH
 
@@ -144,7 +144,7 @@ def test_design_unusable_in_curves_is_marked_wherever_it_is_ranked(small):
     """The single-speed H2 design curves hundreds of times worse than passive (the order of
     the design study's −5e5 against 2033 in·ft): every mention of it in the comparison
     carries 'unusable in curves' and its factor; the passive vehicles are never marked."""
-    from workbench.compare import UNUSABLE_CURVING_FACTOR
+    from workbench.analysis.compare import UNUSABLE_CURVING_FACTOR
     f = _factor(small, small.h2, "RC-LMO, passive")
     assert f > 50 * UNUSABLE_CURVING_FACTOR
     cmp_ = _comparison(small.md)
@@ -167,7 +167,7 @@ def test_design_unusable_in_curves_is_marked_wherever_it_is_ranked(small):
 def test_compare_gives_the_factor_against_the_passive_scorecard(small):
     """workbench.compare: the curving factor of each design against the passive scorecard
     of its vehicle equals the ratio of the worst-truck numbers (rel 1e-12)."""
-    from workbench.report.comparison import _comparison as build
+    from workbench.app.report.comparison import _comparison as build
     lmo = [r for r in small.numbers.values() if r["config"]["carbody"] == "lmo"]
     c = build(lmo, small.study)
     assert c.curving_factor[0]["RC-LMO, passive"] == pytest.approx(1.0, rel=1e-12)
@@ -197,7 +197,7 @@ def test_targets_say_unusable_in_curves(small, monkeypatch):
 
 # -- issue 16.6: margin conventions --------------------------------------------------------
 def test_margin_tables_state_their_conventions_and_crossovers(small):
-    """Under every per-design margin table: the PM convention of plants.loops.siso_margins
+    """Under every per-design margin table: the PM convention of plants.numerics.stability_margins.siso_margins
     (wrapped into (−180°, 180°], lag positive, lead negative) and the delay margin's own
     crossover; each table has a column per frequency."""
     md = small.md

@@ -12,8 +12,8 @@ import workbench
 from controllers.design import DesignProblem, DesignWeights, weights_from
 from plants import ModelError, ParameterError, SignalError
 from plants.units import MPH
-from workbench.response import rail_response
-from workbench.ride import DEFAULT_ROUGHNESS, rail_psd
+from workbench.analysis.response import rail_response
+from workbench.analysis.ride import DEFAULT_ROUGHNESS, rail_psd
 
 
 def _h2_from_rail(problem, output):

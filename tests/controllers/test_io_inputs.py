@@ -38,7 +38,8 @@ def test_design_save_to_a_directory_names_it(tmp_path, name):
 
 
 def test_compare_refuses_mixed_carbodies():
-    from workbench import compare, score
+    from workbench import score
+    from workbench import compare
     p = plants.thesis_baseline()
     a = score(dict(params=p, carbody="lmo"), speeds=["100 mph"], speed_range=(1, 50), margins=False, name="lmo")
     b = score(dict(params=p, carbody="rpb"), speeds=["100 mph"], speed_range=(1, 50), margins=False, name="rpb")

@@ -12,7 +12,8 @@ from controllers.design import SCHEDULE_RULE, fixed_structured, scheduled
 from controllers.io import load_controller
 from plants.realization import system_matrix
 from plants.units import FT
-from workbench.scheduling import synthesis_certificate, system_matrices
+from workbench.certificates.synthesis import synthesis_certificate
+from workbench.closedloop import closed_loop
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +97,7 @@ def test_trimmed_scheduled_controller_is_the_synthesised_one_scaled_and_certifie
     lo, hi = trimmed.controller.speed_range_m_s
     c = workbench.certify(fam, trimmed.controller, (lo, hi))
     V = np.linspace(lo, hi, 500)
-    assert c.certified and np.linalg.eigvals(system_matrices(fam, trimmed.controller, V)).real.max() < 0
+    assert c.certified and np.linalg.eigvals(closed_loop(fam, trimmed).system_matrices(V)).real.max() < 0
     with pytest.raises(ValueError, match=r"trim = 1.5"):
         scheduled(baseline, "lmo", trim=1.5)
 
@@ -107,21 +108,22 @@ def test_scheduled_closed_loop_is_certified_and_stable(baseline, sched_lmo):
     assert own["certified"] and min(own["margins"].values()) > 1e-9
     lo, hi = sched_lmo.controller.speed_range_m_s
     V = np.linspace(lo, hi, 400)
-    from workbench.scheduling import closed_model
-    direct = np.array([np.linalg.eigvals(system_matrix(closed_model(fam, sched_lmo.controller, v), v)).real.max()
-                       for v in V[::40]])
-    batched = np.linalg.eigvals(system_matrices(fam, sched_lmo.controller, V[::40])).real.max(axis=-1)
+    loop = closed_loop(fam, sched_lmo)
+    direct = np.array([np.linalg.eigvals(system_matrix(loop.model(v), v)).real.max() for v in V[::40]])
+    batched = np.linalg.eigvals(loop.system_matrices(V[::40])).real.max(axis=-1)
     assert np.allclose(direct, batched, rtol=1e-8, atol=1e-10)        # affine interpolation = closure
-    assert np.linalg.eigvals(system_matrices(fam, sched_lmo.controller, V)).real.max() < 0
+    exact = np.linalg.eigvals(loop.exact_matrices(V[::40])).real.max(axis=-1)
+    assert np.allclose(exact, direct, rtol=0, atol=0)                  # one closure per speed, the same
+    assert np.linalg.eigvals(loop.system_matrices(V)).real.max() < 0
     assert max(sched_lmo.info["lmi_recheck_vertex_max_eig_relative"]) < 0
 
 
 def test_scheduled_curving_is_the_passive_one(baseline, sched_lmo):
-    from workbench.scheduling import closed_model
     fam = dict(params=baseline, carbody="lmo")
+    loop = closed_loop(fam, sched_lmo)
     for v in (10.0, 60.0):
         a = workbench.steady_curving(fam, [v]).yR[""]
-        b = workbench.steady_curving(closed_model(fam, sched_lmo.controller, v), [v]).yR[""]
+        b = workbench.steady_curving(loop.model(v), [v]).yR[""]
         assert np.allclose(a, b, rtol=1e-9)
 
 
@@ -156,7 +158,7 @@ def test_scheduled_scoring_checks_its_arguments(baseline, sched_lmo):
         workbench.score(fam, sched_lmo, speeds=["100 mph"], speed_range=("600 ft/s", "10 ft/s"))
     with pytest.raises(ValueError, match=r"speed_range = .*: expected \(low, high\)"):
         workbench.score(fam, sched_lmo, speeds=["100 mph"], speed_range=(1, 2, 3))
-    with pytest.raises(ValueError, match=r"family already holds a controller; pass it once"):
+    with pytest.raises(ValueError, match=r"the family already has a 'controller'; give one or the other"):
         workbench.score(dict(fam, controller=sched_lmo), sched_lmo, speeds=["100 mph"])
 
 

@@ -8,7 +8,7 @@ import slycot
 
 import plants
 from plants import ModelError
-from plants.reduction import STABILITY_MARGIN, balanced_realization, error_bound, truncate
+from plants.numerics.reduction import STABILITY_MARGIN, balanced_realization, error_bound, truncate
 from plants.statespace import exact_response, reduced_order_for, ss_response
 from conftest import MPH
 

@@ -14,10 +14,11 @@ from controllers.design import ScheduledController
 from plants import ModelError
 from plants.realization import system_matrix
 from workbench import as_model
-from workbench import lyapunov as lmi
-from workbench.certified_bound import largest_certified
-from workbench.certify import certify
-from workbench.lpv import balancing, closed_loop_matrices, scaled, with_controller
+from workbench.certificates import lyapunov as lmi
+from workbench.certificates.certified_bound import largest_certified
+from workbench.certificates.certify import certify
+from workbench.certificates.affine import balancing, scaled
+from workbench.closedloop import closed_loop
 
 
 @pytest.fixture(scope="module")
@@ -127,9 +128,8 @@ def test_common_P_is_tried_first_and_recorded(baseline, riw_baseline):
 def test_recheck_catches_a_dropped_multiconvexity_constraint(baseline):
     """Without L₂ ⪰ 0 the vertex LMIs of the RPB ε = (1,1,1) are feasible (both vertices
     are stable), yet the re-check's exact bound and the dense grid refuse it."""
-    fam, _ = with_controller(dict(params=baseline, carbody="rpb", eps=(1, 1, 1)), None)
     V = np.linspace(300 * FT, 50 * FT, 200)
-    A = closed_loop_matrices(fam, None, V)
+    A = closed_loop(dict(params=baseline, carbody="rpb", eps=(1, 1, 1))).exact_matrices(V)
     s, w0 = balancing(A[[0, -1]])
     Ah = scaled(A, s, w0)
     sol = lmi.solve(Ah[[0, -1]][:, None], 0.0, None, "affine", "CLARABEL", multiconvexity=False)
@@ -170,7 +170,7 @@ def test_largest_certified_reuses_the_callers_half_plane_certificate(baseline, m
     fam = dict(params=baseline)
     c = certify(fam, speed_range=(5.0, 80.0))
     a = largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3)
-    import workbench.certified_bound as cb
+    import workbench.certificates.certified_bound as cb
     calls, real = [], cb.certify
     monkeypatch.setattr(cb, "certify", lambda *x, **k: calls.append(k) or real(*x, **k))
     b = largest_certified(fam, speed_range=(5.0, 80.0), quantity="damping", steps=3, base=c)

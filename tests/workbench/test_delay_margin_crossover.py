@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import plants
-from plants.loops import siso_margins
-from workbench.margins import broken_loop
+from plants.numerics.stability_margins import siso_margins
+from workbench.analysis.margins import broken_loop
 
 V = 44.704          # 100 mph, m/s
 

@@ -248,7 +248,7 @@ def test_caps_say_the_size_the_limit_and_how_to_raise_it(fam, monkeypatch):
 def test_response_chunks_do_not_change_the_numbers(fam, monkeypatch):
     """The frequency response is solved in chunks to bound memory; chunking only splits
     the batch, so the ASD is identical (to the last bits of the batched solve)."""
-    from workbench import response
+    from workbench.analysis import response
     whole = workbench.acceleration_psd(fam, F, [40.0, 80.0]).psd
     monkeypatch.setattr(response, "CHUNK_POINTS", 7)
     np.testing.assert_allclose(workbench.acceleration_psd(fam, F, [40.0, 80.0]).psd, whole, rtol=1e-13)

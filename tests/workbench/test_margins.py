@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 
 import workbench
 from plants.realization import system_matrix
-from workbench.margins import feedback_at, siso_response
+from workbench.analysis.margins import feedback_at, siso_response
 
 MPH = 0.44704
 
@@ -166,7 +166,7 @@ def test_dc_crossing_found_in_a_badly_scaled_realisation():
     assert np.linalg.cond(np.asarray(L.A)) > 1e13
     dc = float(np.real(L0(0)))
     assert dc == pytest.approx(-0.55, rel=1e-12)
-    m = workbench.margins.siso_margins(L)
+    m = workbench.analysis.margins.siso_margins(L)
     assert m.gain_margin_upper_freq == 0.0
     assert m.gain_margin_upper == pytest.approx(-1 / dc, rel=1e-9)
     g = m.gain_margin_upper
@@ -181,7 +181,7 @@ def test_a_rounded_zero_at_dc_or_infinity_sets_no_margin():
     k over 1e-6…1e6 agrees that nothing destabilises."""
     base = ct.ss(ct.tf([1, 0], [1, 0.3]) * ct.tf([1], [1, 1, 1]))
     L = _similar(ct.ss(base.A, base.B, base.C, base.D - 1e-13), 2, 2)
-    m = workbench.margins.siso_margins(L)
+    m = workbench.analysis.margins.siso_margins(L)
     assert m.closed_loop_stable
     assert m.gain_margin_upper is None and m.gain_margin_lower is None
     assert not _gain_sweep_unstable(L, np.logspace(-6, 6, 121))

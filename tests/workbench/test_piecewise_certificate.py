@@ -15,9 +15,10 @@ from controllers.design import ScheduledController
 from controllers.io import load_controller
 from plants import ModelError
 from plants.realization import system_matrix
-from workbench import as_model, piecewise
-from workbench.certified_bound import largest_certified
-from workbench.certify import certify
+from workbench import as_model
+from workbench.certificates import piecewise
+from workbench.certificates.certified_bound import largest_certified
+from workbench.certificates.certify import certify
 
 SAVED = "reports/designs/controllers/whole-range-scheduled-rpb-vertex{}.mat"
 
@@ -95,7 +96,7 @@ def test_a_wrong_P_is_refused_by_the_dense_grid_recheck(baseline, monkeypatch):
     """The pieces' bounds are computed inside the solve; the dense grid re-checks the P
     handed back: the breakpoints' P in reverse order is not a certificate, and it says so."""
     import importlib
-    certify_module = importlib.import_module("workbench.certify")
+    certify_module = importlib.import_module("workbench.certificates.certify")
     real = piecewise.solve
 
     def reversed_p(*a, **k):

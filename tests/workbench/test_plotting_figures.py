@@ -7,8 +7,9 @@ import struct
 import numpy as np
 import pytest
 
-from workbench import plotting, root_locus, spectral_abscissa, steady_curving
-from workbench.report.render import hunting_branches
+from workbench import root_locus, spectral_abscissa, steady_curving
+from workbench.app import plotting
+from workbench.app.report.render import hunting_branches
 from workbench.family import as_model
 from conftest import FT, MPH
 

@@ -5,7 +5,7 @@ from scipy.signal import argrelmin
 
 import plants
 import workbench
-from workbench.weighting import iso_wd, sperling_lateral, iso_comfort_wording
+from workbench.analysis.weighting import iso_wd, sperling_lateral, iso_comfort_wording
 from conftest import MPH
 
 V100 = 100 * MPH

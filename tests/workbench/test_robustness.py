@@ -9,8 +9,8 @@ from controllers.design import ScheduledController
 from plants import ModelError
 from plants.realization import system_matrix
 from workbench import as_model, spectral_abscissa
-from workbench.robustness import DEFAULT_SPREAD, robustness
-from workbench.scoring import damping_ratios
+from workbench.certificates.robustness import DEFAULT_SPREAD, robustness
+from workbench.analysis.scorecard import damping_ratios
 
 V_C = 89.5  # m/s, passive RC-LMO critical speed (293.7 ft/s)
 

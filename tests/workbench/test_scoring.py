@@ -15,7 +15,7 @@ import workbench
 from controllers.io import load_controller, save_controller
 from plants.realization import system_matrix
 from plants.units import MPH
-from workbench.scoring import score
+from workbench.analysis.scorecard import score
 
 SPEEDS = ["100 mph", "150 mph"]
 
@@ -126,8 +126,8 @@ def test_multiloop_disk_margin_agrees_with_python_control(baseline):
     control.disk_margins (SLICOT AB13MD) on the same L agree to 1e-3 (its grid); ours is
     the refined peak, so it is not larger."""
     fam = dict(params=baseline, carbody="rpb", eps=(1, 0, 0))
-    m = workbench.margins.multiloop_disk_margin(fam, 100 * MPH)
-    L = workbench.margins.broken_loops(fam, 100 * MPH)
+    m = workbench.analysis.margins.multiloop_disk_margin(fam, 100 * MPH)
+    L = workbench.analysis.margins.broken_loops(fam, 100 * MPH)
     dm, _, _ = ct.disk_margins(L, np.logspace(-2, 3, 3000))
     assert m.disk_alpha <= dm * (1 + 1e-9)
     assert m.disk_alpha == pytest.approx(dm, rel=1e-3)
@@ -148,7 +148,7 @@ def test_absolute_sensor_laws_in_a_curve_read_the_physical_signs(baseline, senso
     passive model's curving loads.  Agreement with the closure's ``steady_curving``: 1e-9
     (both are one linear solve of the same K).  The effect of the law must be visible
     (≥ 1 % of passive), so a flipped sign cannot hide."""
-    from workbench.curving import curving_loads
+    from workbench.analysis.curving import curving_loads
     k = 2e5 if sensor == "omega_b" else 2e4
     K = ct.ss([], [], [], [[k]], inputs=[sensor], outputs=["T_bc"], name="law")
     fam = dict(params=baseline, carbody="lmo")
@@ -174,7 +174,7 @@ def test_curve_readings_follow_the_track_geometry(baseline):
     (1e-12), and the LMO's centrifugal load on y_c must be −m_c·(accelerometer reading)."""
     import dataclasses
     from plants.model import ACCELEROMETER_CURVE_READING, GYRO_CURVE_READING
-    from workbench.curving import curving_loads
+    from workbench.analysis.curving import curving_loads
     R, V = 1000.0, 40.0
     def loads(**change):
         m = workbench.as_model(dict(params=dataclasses.replace(baseline, **change), carbody="rpb"))

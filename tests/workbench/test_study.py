@@ -7,7 +7,7 @@ import pytest
 
 import plants
 from plants import PlausibilityWarning
-from workbench.study import StudyError, load_study
+from workbench.app.study import StudyError, load_study
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 S = 14.593902937206364 * 0.0254**2          # 1 slug·in² in kg·m², typed here

@@ -5,7 +5,7 @@ import pytest
 import controllers
 import plants
 import workbench
-from workbench.curving import closed_form_lmo
+from workbench.analysis.curving import closed_form_lmo
 from conftest import FT, MPH
 
 

@@ -1,0 +1,382 @@
+"""Speed-scheduled output feedback by polytopic LPV synthesis in θ = 1/V (convex LMIs).
+
+The vehicle's first-order matrix is affine in θ (C = C0 + θ·C1, M and K constant) and the
+actuator and sensor matrices do not depend on θ when the sensors are displacements,
+rates and gyros (a truck *acceleration* carries C(θ); carbody accelerometers would bring
+a direct actuator feedthrough, so neither is used here).  On the two vertices θ₁ = 1/V_hi,
+θ₂ = 1/V_lo the bounded-real LMIs of Apkarian & Gahinet (1995), in the change of
+variables of Scherer, Gahinet & Chilali (1997), with common X, Y and vertex variables
+(Â_i, B̂_i, Ĉ_i), give a controller K(θ) affine in θ whose closed loop has the common
+Lyapunov matrix — quadratically stable for every speed in [V_lo, V_hi], and ‖T_zw‖∞ < γ
+at every frozen speed.
+
+Design model (what the controller is tuned on; it is scored with exact delays):
+track-relative vehicle states and the W_d filters of :mod:`.problem`; the rail velocity
+enters every axle at once (the envelope model of §3.8, which over-states the high
+frequencies, so the design is conservative there) scaled as white noise at the
+geometric-mean speed; sensor noise and performance weights as in :class:`DesignProblem`.
+
+Numerics: actuators scaled by their effort levels, sensors by their noise levels, states by
+SLICOT TB01ID balancing of the vertex-summed system matrix and time by w0 (so the LMIs see
+entries of order one); γ bracketed by one minimum-γ solve, then found by bisection on
+feasibility problems (each accepted only with solver status 'optimal' and a numpy re-check
+of every LMI), each with X, Y bounded and
+[[X, I], [I, Y]] ⪰ 0.01·I so that N = I − YX stays well conditioned.
+"""
+from __future__ import annotations
+
+import math
+import time
+import warnings
+
+import control as ct
+import numpy as np
+
+import plants
+from plants import ModelError
+from plants.realization import first_order
+
+from controllers.design import options as opt
+from controllers.design import signals
+from controllers.design.problem import wd_design_filter
+from controllers.design.result import Design
+from controllers.scheduled import SCHEDULE_RULE, ScheduledController
+from controllers.design.weights import weights_from
+
+DEFAULT_SENSORS = ("dy_rel", "dv_rel", "dphi_rel", "domega_rel", "omega_b")
+
+
+def lpv_plant(params, carbody, truck, yaw, speed, sensors, noise_asd, weights, rail_gain):
+    """(A, B1, B2, C1, C2, D11, D12, D21, names) of the envelope design plant at ``speed``."""
+    m = plants.assemble(params, carbody, truck, yaw)
+    fo = first_order(m, speed)
+    T = np.array([1.0 if d.startswith(("y_c", "y_b")) else 0.0 for d in m.dofs])
+    That = fo.Cq.T @ T
+    acts = list(signals.default_actuators(carbody))
+    cols = [m.actuators.index(a) for a in acts]
+    nw_axle = fo.Bwd.shape[1]
+    Av, Bu = fo.A, fo.Bu[:, cols]
+    Bv = fo.Bwd @ np.ones(nw_axle) - That                     # every axle sees v_rf at once
+    rows = lambda names: np.array([m.outputs[n].q_row @ fo.Cq + m.outputs[n].v_row @ fo.Cv
+                                   + m.outputs[n].a_row @ fo.Ca for n in names])
+    for n in sensors:
+        o = m.outputs[n]
+        if np.any(o.a_row) or np.any(o.w_row):
+            raise ModelError(f"scheduled synthesis: sensor {n!r} is an acceleration (its matrix depends on "
+                             "1/V, or it sees the actuator directly); use displacement, rate and gyro sensors")
+    locs = ["a_c"] if carbody == "lmo" else ["a_c1", "a_c2"]
+    Ca = np.array([m.outputs[n].a_row @ fo.Ca for n in locs])
+    Dau = np.array([m.outputs[n].a_row @ fo.Da_u for n in locs])[:, cols]
+    fA, fB, fC, _ = wd_design_filter()
+    nf, nv, nl = fA.shape[0], Av.shape[0], len(locs)
+    Af, Bf = np.kron(np.eye(nl), fA), np.kron(np.eye(nl), fB)
+    A = np.block([[Av, np.zeros((nv, nf * nl))], [Bf @ Ca, Af]])
+    B2 = np.vstack([Bu, Bf @ Dau])
+    n = A.shape[0]
+    pad = lambda C: np.hstack([C, np.zeros((C.shape[0], n - C.shape[1]))])
+    Cf = np.zeros((nl, n))
+    for i in range(nl):
+        Cf[i, nv + i * nf:nv + (i + 1) * nf] = fC[0]
+    W = weights
+    z_rows, z_names = [], []
+    ride = signals.ride_locations(carbody)
+    for name, loc in ride.items():
+        row = 0.5 * (Cf[0] + Cf[1]) if (loc == "a_c" and nl == 2) else Cf[locs.index(loc)]
+        z_rows.append(W.ride * row)
+        z_names.append(name)
+    te = rows(signals.tracking_outputs(carbody))
+    for i, t in enumerate(signals.tracking_outputs(carbody)):
+        z_rows.append(W.tracking * pad(te[i:i + 1])[0])
+        z_names.append(t)
+    nu = len(acts)
+    C1 = np.vstack(z_rows + [np.zeros((nu, n))])
+    D12 = np.vstack([np.zeros((len(z_rows), nu)), np.diag([W.effort_T] * nu)])
+    z_names += [f"effort_{a}" for a in acts]
+    C2 = pad(rows(sensors))
+    g = np.array([noise_asd[s] / math.sqrt(2) for s in sensors])
+    ny = len(sensors)
+    B1 = np.hstack([rail_gain * np.concatenate([Bv, np.zeros(n - nv)])[:, None], np.zeros((n, ny))])
+    D21 = np.hstack([np.zeros((ny, 1)), np.diag(g)])
+    D11 = np.zeros((C1.shape[0], B1.shape[1]))
+    return A, B1, B2, C1, C2, D11, D12, D21, acts, z_names
+
+
+def _solve(Av, B1v, B2, C1, C2, D11, D12, D21, gamma=None, solver="CLARABEL", coupling=1e-6, size=None):
+    """The vertex bounded-real LMIs; returns (γ, X, Y, [(Â, B̂, Ĉ)], status)."""
+    import cvxpy as cp
+    n, nu, ny = Av[0].shape[0], B2.shape[1], C2.shape[0]
+    nw, nz = B1v[0].shape[1], C1.shape[0]
+    X, Y = cp.Variable((n, n), symmetric=True), cp.Variable((n, n), symmetric=True)
+    g = cp.Variable() if gamma is None else gamma
+    cons, verts = [], []
+    I_n = np.eye(n)
+    eps = cp.Variable() if size is not None else 1e-3
+    cons.append(cp.bmat([[X, I_n], [I_n, Y]]) >> coupling * np.eye(2 * n))
+    for A, B1 in zip(Av, B1v):
+        Ah, Bh, Ch = cp.Variable((n, n)), cp.Variable((n, ny)), cp.Variable((nu, n))
+        verts.append((Ah, Bh, Ch))
+        M11 = A @ X + X @ A.T + B2 @ Ch + Ch.T @ B2.T
+        M21 = Ah + A.T
+        M22 = A.T @ Y + Y @ A + Bh @ C2 + C2.T @ Bh.T
+        M31, M32 = B1.T, B1.T @ Y + D21.T @ Bh.T
+        M41, M42, M43 = C1 @ X + D12 @ Ch, C1, D11
+        Mi = cp.bmat([[M11, M21.T, M31.T, M41.T],
+                      [M21, M22, M32.T, M42.T],
+                      [M31, M32, -g * np.eye(nw), M43.T],
+                      [M41, M42, M43, -g * np.eye(nz)]])
+        cons.append(0.5 * (Mi + Mi.T) << -eps * np.eye(Mi.shape[0]))   # strict, well above round-off
+    cons += [X << 1e3 * I_n, Y << 1e3 * I_n]
+    if gamma is None:
+        obj = cp.Minimize(g)
+    else:   # bounded X, Y and small controller variables: no needlessly fast controller modes
+        norms = sum(cp.norm(a, "fro") + cp.norm(b, "fro") + cp.norm(c, "fro") for a, b, c in verts)
+        if size is None:
+            obj = cp.Minimize(norms)
+        else:                               # then the widest strict margin within that size
+            cons += [norms <= size, eps >= 1e-3]
+            obj = cp.Maximize(eps)
+    prob = cp.Problem(obj, cons)
+    try:
+        with warnings.catch_warnings():   # 'may be inaccurate': the status says so, and callers accept
+            warnings.simplefilter("ignore", UserWarning)    # only 'optimal' with a numpy re-check
+            prob.solve(solver=solver)
+    except cp.error.SolverError as exc:
+        raise ModelError(f"scheduled synthesis: {solver} failed ({exc})") from None
+    if prob.status not in ("optimal", "optimal_inaccurate"):
+        raise ModelError(f"scheduled synthesis: the LMIs are {prob.status} ({solver})")
+    gval = float(g.value if gamma is None else gamma)
+    sizes = float(sum(np.linalg.norm(a.value) + np.linalg.norm(b.value) + np.linalg.norm(c.value) for a, b, c in verts))
+    return gval, X.value, Y.value, [(a.value, b.value, c.value) for a, b, c in verts], prob.status, sizes
+
+
+def _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma, X, Y, verts):
+    """Largest eigenvalue of each vertex LMI (relative; must be < 0) and smallest of
+    [[X, I], [I, Y]] (relative; must be > 0), recomputed in numpy from the solution."""
+    out = []
+    n = X.shape[0]
+    for A, B1, (Ah, Bh, Ch) in zip(As, B1s, verts):
+        M11 = A @ X + X @ A.T + B2s @ Ch + Ch.T @ B2s.T
+        M21, M22 = Ah + A.T, A.T @ Y + Y @ A + Bh @ C2s + C2s.T @ Bh.T
+        M31, M32 = B1.T, B1.T @ Y + D21s.T @ Bh.T
+        M41, M42 = C1s @ X + D12s @ Ch, C1s
+        Mi = np.block([[M11, M21.T, M31.T, M41.T], [M21, M22, M32.T, M42.T],
+                       [M31, M32, -gamma * np.eye(B1.shape[1]), D11.T],
+                       [M41, M42, D11, -gamma * np.eye(C1s.shape[0])]])
+        Mi = 0.5 * (Mi + Mi.T)
+        out.append(float(np.linalg.eigvalsh(Mi).max() / np.abs(Mi).max()))
+    XY = np.block([[X, np.eye(n)], [np.eye(n), Y]])
+    return out, float(np.linalg.eigvalsh(0.5 * (XY + XY.T)).min() / np.abs(XY).max())
+
+
+def _closed_loop_lyapunov(vertices, X, Y, M, N, B2s, C2s, sc, n_plant, n_wd):
+    """The synthesis's common Lyapunov matrix, as a matrix for the vehicle + implemented
+    controller in SI coordinates [vehicle states (thesis order), wash-out states,
+    controller states].  P = Π₂Π₁⁻¹ with Π₁ = [[X, I], [Mᵀ, 0]], Π₂ = [[I, Y], [0, Nᵀ]] on
+    the design closed loop (scaled); its inverse restricted to the states that feed back
+    (the W_d filters only listen) is a dual Lyapunov matrix of the loop that is
+    implemented; the numpy margins of both vertices are recorded (the workbench re-checks
+    it on its own closed-loop model)."""
+    n = X.shape[0]
+    P = np.block([[np.eye(n), Y], [np.zeros((n, n)), N.T]]) @ np.linalg.inv(
+        np.block([[X, np.eye(n)], [M.T, np.zeros((n, n))]]))
+    P = 0.5 * (P + P.T)
+    margins = []
+    for A, Ak, Bk, Ck in vertices:
+        Acl = np.block([[A, B2s @ Ck], [Bk @ C2s, Ak]])
+        L = Acl.T @ P + P @ Acl
+        margins.append(float(np.linalg.eigvalsh(0.5 * (L + L.T)).max() / np.abs(L).max()))
+    Q = np.linalg.inv(P)
+    n = X.shape[0]
+    nv = n_plant - n_wd
+    keep = list(range(nv)) + list(range(n_plant, n)) + list(range(n, 2 * n))   # drop the W_d states
+    Qs = Q[np.ix_(keep, keep)]
+    # scaled → SI: plant and wash-out states x = sc·x_s; controller states are the controller's own
+    d = np.concatenate([sc[:nv], sc[n_plant:n], np.ones(n)])
+    Ps = np.linalg.inv(Qs)
+    Ps = 0.5 * (Ps + Ps.T)
+    # in SI coordinates P = D⁻¹·P_s·D⁻¹ (D = diag(scale)); kept scaled, where it is well
+    # conditioned (the certificate is invariant under the similarity)
+    return {"P_scaled": Ps.tolist(), "scale": d.tolist(), "design_margins_relative": margins,
+            "cond_P_scaled": float(np.linalg.cond(Ps))}
+
+
+def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, speed_range=("10 ft/s", "600 ft/s"),
+              sensors=None, noise=None, weights=None, roughness=None, washout_hz=0.05, solver="CLARABEL",
+              gamma_start=50.0, gamma_tol=0.1, trim=1.0, name=None) -> Design:
+    """Speed-scheduled LPV controller over ``speed_range`` (see module docstring); returns a
+    :class:`Design` whose ``.controller`` is a :class:`ScheduledController`
+    (``controller(speed)`` → ``control.StateSpace``; the vertex controllers in
+    ``controller.vertices``).  ``info`` records γ, the solver status and the numpy re-check
+    of every vertex LMI with the solved variables.
+
+    ``trim`` (0 < k ≤ 1): the implemented controller is the synthesised one with its output
+    scaled by k (C, D × k at both vertices, still affine in θ).  The γ bound and the
+    synthesis's Lyapunov matrix are for k = 1 only (``info['lyapunov']`` is then left out);
+    certify the trimmed controller with :func:`workbench.certify`.  The LPV optimum bounds
+    the worst case over the whole schedule and can be over-aggressive at the speeds that
+    matter; a trim trades that bound for margins and control power there."""
+    lo, hi = opt.speed_pair(speed_range, "speed_range")
+    if carbody not in ("lmo", "rpb"):
+        raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
+    sfx = [""] if carbody == "lmo" else ["1", "2"]
+    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in opt.names(sensors, "sensors"))
+    if len(set(kinds)) != len(kinds):
+        raise ModelError(f"sensors = {sensors!r}: each kind once (the per-truck copies are added)")
+    if "omega_c" in kinds:
+        raise ModelError("scheduled synthesis: 'omega_c' (carbody yaw-rate gyro) is not taken: the synthesis "
+                         f"uses per-truck sensors {list(DEFAULT_SENSORS)}")
+    sens = [f"{k}{s}" for s in sfx for k in kinds]
+    noise_asd = opt.noise_levels(sens, noise)
+    washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
+    gamma_start = opt.number(gamma_start, "gamma_start", lo=0)
+    gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+    trim = opt.number(trim, "trim", lo=0, hi=1, hi_open=False)
+    import cvxpy as cp
+    if solver not in cp.installed_solvers():
+        raise ModelError(f"solver = {solver!r}: not an installed cvxpy solver ({', '.join(cp.installed_solvers())})")
+    W = weights_from(weights)
+    A_rough = plants.units.to_si(plants.presets.ROUGHNESS_A if roughness is None else roughness, "m", "roughness")
+    Vref = math.sqrt(lo * hi)
+    g = math.sqrt(math.pi * A_rough * Vref)
+    mats = [lpv_plant(params, carbody, truck, yaw_secondary, V, sens, noise_asd, W, g) for V in (hi, lo)]
+    acts, znames = mats[0][8], mats[0][9]
+    A_v = [m[0] for m in mats]
+    B1_v = [m[1] for m in mats]
+    _, _, B2, C1, C2, D11, D12, D21 = mats[0][:8]
+    for k, label in ((2, "B2"), (3, "C1"), (4, "C2"), (6, "D12"), (7, "D21")):
+        if not np.allclose(mats[0][k], mats[1][k], rtol=1e-12, atol=0):
+            raise ModelError(f"internal: {label} depends on the speed")
+    n_plant = A_v[0].shape[0]
+    n_wd = n_plant - len(plants.assemble(params, carbody, truck, yaw_secondary).dofs) * 2 + int(
+        np.sum(plants.assemble(params, carbody, truck, yaw_secondary).massless))
+    if washout_hz is not None:
+        # each measurement through s/(s + ω_w) before the controller: the implemented controller
+        # has zero static gain (steady curving is the passive vehicle's); part of the design
+        # plant, so the synthesis's guarantees cover the controller as implemented
+        # only the channels that read something in a steady curve (displacements, gyros);
+        # rates read zero there and pass straight through
+        ww = 2 * math.pi * washout_hz
+        wsel = [i for i, nm in enumerate(sens) if signals.kind(nm) not in ("dv_rel", "domega_rel")]
+        nh = len(wsel)
+        E = np.zeros((nh, C2.shape[0]))
+        E[np.arange(nh), wsel] = 1.0
+        A_v = [np.block([[A, np.zeros((n_plant, nh))], [E @ C2, -ww * np.eye(nh)]]) for A in A_v]
+        B1_v = [np.vstack([B1, E @ D21]) for B1 in B1_v]
+        B2 = np.vstack([B2, np.zeros((nh, B2.shape[1]))])
+        C1 = np.hstack([C1, np.zeros((C1.shape[0], nh))])
+        C2 = np.hstack([C2, -ww * E.T])
+    # scaling: actuators by effort level, sensors by noise level, states by SLICOT TB01ID
+    # balancing of the vertex-summed system matrix, time by w0 (‖Â‖ ≈ 1): the LMIs see
+    # A' = T⁻¹AT/w0, B' = T⁻¹B/√w0, C' = CT/√w0 (same H∞ norm, frequency axis scaled)
+    from slycot import tb01id
+    u_ref = 1.0 / np.abs(D12).max(axis=0)
+    y_ref = np.abs(D21).max(axis=1)
+    Asum = np.abs(A_v[0]) + np.abs(A_v[1])
+    Bst = np.hstack([np.abs(B1_v[0]) + np.abs(B1_v[1]), B2 * u_ref[None, :]])
+    Cst = np.vstack([C1, C2 / y_ref[:, None]])
+    _, _, _, _, sc = tb01id(Asum.shape[0], Bst.shape[1], Cst.shape[0], 0.0, Asum.copy(), Bst.copy(), Cst.copy(),
+                            job="A")
+    sc = np.asarray(sc, float)
+    w0 = 2.0 ** round(math.log2(max(np.abs(np.linalg.eigvals(A / sc[:, None] * sc[None, :])).max() for A in A_v)))
+    r = math.sqrt(w0)
+    As = [A * (1 / sc)[:, None] * sc[None, :] / w0 for A in A_v]
+    B1s = [B1 / sc[:, None] / r for B1 in B1_v]
+    B2s = (B2 / sc[:, None]) * u_ref[None, :] / r
+    C1s, C2s = C1 * sc[None, :] / r, (C2 * sc[None, :]) / y_ref[:, None] / r
+    D12s, D21s = D12 * u_ref[None, :], D21 / y_ref[:, None]
+    t0 = time.perf_counter()
+
+    def attempt(gam):
+        try:
+            out = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=gam, solver=solver, coupling=1e-2)
+        except ModelError:
+            return None
+        if out[4] != "optimal":
+            return None
+        margins = _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gam, out[1], out[2], out[3])
+        return (out, margins) if max(margins[0]) < 0 and margins[1] > 0 else None
+
+    # γ search: the smallest γ of the bounded problem (one solve, accuracy not required) brackets
+    # the bisection from below; without it, from gamma_start upwards by ×4
+    lo_g, hi_g, grow = 0.0, gamma_start, 4.0
+    try:
+        g_min = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=None, solver=solver, coupling=1e-2)[0]
+        if math.isfinite(g_min) and g_min > 0:
+            lo_g, hi_g, grow = 0.9 * g_min, 1.25 * g_min, 1.5
+    except ModelError:
+        pass
+    best = None
+    for _ in range(6):                                          # find a feasible γ
+        best = attempt(hi_g)
+        if best is not None:
+            break
+        lo_g, hi_g = hi_g, hi_g * grow
+    if best is None:
+        raise ModelError(f"scheduled synthesis: no γ up to {hi_g:.3g} gave a re-checked solution ({solver})")
+    steps = 0
+    while hi_g - lo_g > gamma_tol * hi_g and steps < 12:
+        mid = 0.5 * (lo_g + hi_g)
+        got = attempt(mid)
+        if got is None:
+            lo_g = mid
+        else:
+            hi_g, best = mid, got
+        steps += 1
+    (gamma, X, Y, verts, status, size0), (recheck, recheck_xy) = (hi_g,) + best[0][1:], best[1]
+    try:                                  # widen the strict margin at twice the smallest size
+        wide = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=gamma, solver=solver, coupling=1e-2,
+                      size=2 * size0)
+        m2 = _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma, wide[1], wide[2], wide[3])
+        if wide[4] == "optimal" and max(m2[0]) < min(max(recheck), 0) and m2[1] > 0:
+            X, Y, verts, status, (recheck, recheck_xy) = wide[1], wide[2], wide[3], wide[4], m2
+    except ModelError:
+        pass
+    solve_s = time.perf_counter() - t0
+    n = X.shape[0]
+    # M Nᵀ = I − X Y split evenly (SVD): the closed-loop Lyapunov matrix stays well conditioned
+    U_, S_, Vt_ = np.linalg.svd(np.eye(n) - X @ Y)
+    Mf, N = U_ * np.sqrt(S_)[None, :], Vt_.T * np.sqrt(S_)[None, :]
+    Ni, MiT = np.linalg.inv(N), np.linalg.inv(Mf).T
+    controllers = []
+    states = [f"lpv_{i + 1}" for i in range(n)]
+    ny = len(sens)
+    if washout_hz is None:
+        wsel, nh = [], 0
+    wash = [f"lpv_wash_{sens[i]}" for i in wsel]
+    cert_vertices = []
+    for V, A, (Ah, Bh, Ch) in zip((hi, lo), As, verts):
+        Ak = Ni @ (Ah - Bh @ C2s @ X - Y @ B2s @ Ch - Y @ A @ X) @ MiT
+        Bk, Ck = Ni @ Bh, Ch @ MiT
+        cert_vertices.append((A, Ak, Bk, Ck))
+        # undo the scalings: time (w0), sensors (y_ref), actuators (u_ref); the controller's
+        # own state coordinates need none
+        Ak_si, Bk_si, Ck_si = w0 * Ak, r * Bk / y_ref[None, :], trim * r * u_ref[:, None] * Ck
+        if washout_hz is None:
+            K = ct.ss(Ak_si, Bk_si, Ck_si, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=states,
+                      name="scheduled")
+        else:                            # [x_h; x_k]: ẋ_h = −ω_w x_h + E y, y_hp = y − ω_w Eᵀ x_h
+            ww = 2 * math.pi * washout_hz
+            Aw = np.block([[-ww * np.eye(nh), np.zeros((nh, n))], [-ww * Bk_si @ E.T, Ak_si]])
+            Bw = np.vstack([E, Bk_si])
+            Cw = np.hstack([np.zeros((len(acts), nh)), Ck_si])
+            K = ct.ss(Aw, Bw, Cw, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=wash + states,
+                      name="scheduled")
+        controllers.append((1.0 / V, K))
+    lyap = _closed_loop_lyapunov(cert_vertices, X, Y, Mf, N, B2s, C2s, sc, n_plant, n_wd)
+    lyap["states"] = list(first_order(plants.assemble(params, carbody, truck, yaw_secondary), lo).state_names) + \
+        [f"scheduled_{x}" for x in wash + states]
+    sched = ScheduledController(controllers, name="scheduled")
+    info = {"solver": f"cvxpy {solver}: polytopic LPV bounded-real LMIs (Apkarian–Gahinet), γ bisection",
+            "status": status, "solve_time_s": solve_s, "gamma": gamma, "bisection_steps": steps,
+            "time_scale_1_s": w0,
+            "lmi_recheck_vertex_max_eig_relative": recheck, "lmi_recheck_XY_min_eig_relative": recheck_xy,
+            "cond_N": float(np.linalg.cond(N)), "speed_range_m_s": [lo, hi], "schedule": SCHEDULE_RULE,
+            "theta_vertices_s_per_m": [1.0 / hi, 1.0 / lo], "sensors": sens, "performance": znames,
+            "design_model": "envelope rail input (all axles at once) at the geometric-mean speed; W_d filters"
+                            + ("" if washout_hz is None else f"; sensors washed out at {washout_hz:g} Hz"),
+            "washout_hz": washout_hz, "trim": trim,
+            "vehicle": {"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary},
+            "weights": W.to_dict()}
+    if trim == 1.0:                      # the synthesis's closed-loop Lyapunov matrix holds
+        info["lyapunov"] = lyap
+    return Design(sched, "scheduled", None, info, name=name or f"scheduled LPV ({lo / 0.3048:.0f}–{hi / 0.3048:.0f} ft/s)")

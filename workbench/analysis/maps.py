@@ -1,0 +1,222 @@
+"""Stability maps over a parameter × speed plane, or over two parameters at one speed
+(thesis Figs. 4-2, 7-2, 8-1, 9-7, 9-12)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import binary_dilation
+
+from plants import ModelError
+from plants.realization import system_matrix
+
+from workbench import guards
+from workbench.guards import UNSTABLE_TOL
+from workbench.app.progress import Progress
+from workbench.analysis.sweep import stack_models
+
+
+@dataclass(frozen=True, eq=False)
+class StabilityMap:
+    """Stability over ``values`` (parameter ``param``, SI) × ``speeds`` (m/s) — or, for a
+    two-parameter map, × ``values2`` of ``param2`` at the single speed ``speeds[0]``.
+
+    ``abscissa[i, j]`` is max Re λ (1/s) at (values[i], column j) — NaN where the
+    adaptive mode did not evaluate; ``stable[i, j]`` is defined everywhere.
+    ``evaluated`` counts the eigenvalue problems solved.
+    """
+
+    param: str
+    values: np.ndarray
+    speeds: np.ndarray
+    abscissa: np.ndarray
+    stable: np.ndarray
+    mode: str
+    evaluated: int
+    param2: str | None = None
+    values2: np.ndarray | None = None
+
+    @property
+    def columns(self) -> np.ndarray:
+        """The column axis: ``speeds`` (m/s), or ``values2`` of a two-parameter map."""
+        return self.speeds if self.values2 is None else self.values2
+
+    def boundaries(self, i: int) -> list[tuple[float, float, str]]:
+        """Cells along the column axis (ascending) where stability changes for values[i]:
+        (column below, column above, 'loses'|'regains' as the column value rises)."""
+        s, c = self.stable[i], self.columns
+        return [(float(c[j]), float(c[j + 1]), "loses" if s[j] else "regains")
+                for j in np.flatnonzero(s[1:] != s[:-1])]
+
+    def boundary_speeds(self, i: int) -> list[tuple[float, float, str]]:
+        """Cells along speed where stability changes for values[i]:
+        (speed below, speed above, 'loses'|'regains' as speed rises)."""
+        if self.values2 is not None:
+            raise ModelError("boundary_speeds: a two-parameter map has one speed; use boundaries(i)")
+        return self.boundaries(i)
+
+    def to_dict(self) -> dict:
+        extra = {} if self.param2 is None else {"param2": str(self.param2), "values2": self.values2.tolist()}
+        return {"param": str(self.param), "values": self.values.tolist(), **extra,
+                "speeds_m_s": self.speeds.tolist(), "stable": self.stable.tolist(),
+                "abscissa_per_s": np.where(np.isnan(self.abscissa), None, self.abscissa).tolist(),
+                "mode": self.mode, "evaluated": self.evaluated}
+
+
+class _SpeedColumns:
+    """Grid rows = parameter values (one model stack), columns = speeds."""
+
+    def __init__(self, stack, speeds):
+        self.stack, self.speeds = stack, speeds
+
+    def matrices(self, rows, cols):
+        st = self.stack
+        return st.M[rows], st.C0[rows] + st.C1[rows] / self.speeds[cols][..., None, None], st.K[rows]
+
+
+class _ParamColumns:
+    """Grid rows = values of param, columns = values of param2, at one speed."""
+
+    def __init__(self, stacks, speed):
+        self.M = np.stack([s.M for s in stacks], axis=1)            # (n1, n2, n, n)
+        self.C = np.stack([s.C0 + s.C1 / speed for s in stacks], axis=1)
+        self.K = np.stack([s.K for s in stacks], axis=1)
+
+    def matrices(self, rows, cols):
+        return self.M[rows, cols], self.C[rows, cols], self.K[rows, cols]
+
+
+def _abscissa(model, grid, rows, cols):
+    """max Re λ at the (rows[k], cols[k]) grid points (arrays of any common shape), batched."""
+    M, C, K = grid.matrices(rows, cols)
+    return np.linalg.eigvals(system_matrix(model, None, M=M, C=C, K=K)).real.max(axis=-1)
+
+
+def _abscissa_grid(model, grid, shape, progress, chunk_points=20000):
+    nv, ns = shape
+    out = np.empty((nv, ns))
+    rows_per = max(1, chunk_points // ns)
+    cols = np.arange(ns)
+    with progress as bar:
+        for i0 in range(0, nv, rows_per):
+            r = np.arange(i0, min(nv, i0 + rows_per))
+            out[r] = _abscissa(model, grid, r[:, None], cols[None, :])
+            bar.update(len(r))
+    return out
+
+
+def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: int = 8,
+                  progress=None, param2=None, values2=None) -> StabilityMap:
+    """Stable/unstable regions over ``param`` × speed, or over ``param`` × ``param2`` at one
+    speed (``speeds`` a single value, ``param2``/``values2`` given).
+
+    Parameters
+    ----------
+    family : mapping of ``plants.build`` arguments without ``speed`` (``eps`` allowed)
+    param : str or callable — see :mod:`workbench.sweep`
+    values : 1-D array, the parameter (SI); a strictly monotonic grid, kept ascending
+    speeds : 1-D array, m/s (> 0; numbers, quantities or strings), strictly monotonic,
+        kept ascending so that 'loses'/'regains' always read as speed rises
+    mode : {'full', 'adaptive'}
+        'full' solves every grid point: matrices stacked and sent to LAPACK in
+        chunks.  'adaptive' solves a lattice of stride ``coarse`` and then only
+        the cells whose corners disagree, halving the stride down to one grid
+        cell; regions wholly inside one coarse cell (narrower than ``coarse``
+        grid steps in both directions) can be missed.
+    progress : bool or None — progress bar on stderr; None = only on a terminal
+    param2, values2 : a second parameter (same forms as ``param``) and its values; the
+        map is then at the one speed in ``speeds``.  Models are assembled along ``param``
+        once per value of ``param2`` (exactly batched where affine).
+    """
+    if mode not in ("full", "adaptive"):
+        raise ModelError(f"mode={mode!r}: expected 'full' or 'adaptive'")
+    coarse = guards.count(coarse, "coarse", minimum=1)
+    name = getattr(param, "__name__", param)
+    values = guards.value_grid(values, f"values of {name!r}")
+    if param2 is None and values2 is not None:
+        raise ModelError("stability_map: values2 given without param2 (the second parameter)")
+    if param2 is None:
+        speeds = guards.speed_grid(speeds, "speeds", min_size=2)
+        guards.check_size(f"stability_map: {values.size:,} values × {speeds.size:,} speeds",
+                          values.size * speeds.size, "map_points")
+        stack = stack_models(family, param, values)
+        grid, model, vals, cols_n = _SpeedColumns(stack, speeds), stack.model, stack.values, len(speeds)
+        name2, vals2 = None, None
+    else:
+        speeds = guards.speeds(speeds)
+        if speeds.size != 1:
+            raise ModelError("a two-parameter map is at one speed: give speeds as a single value > 0 (m/s)")
+        from workbench.analysis.sweep import family_at
+        name2 = getattr(param2, "__name__", param2)
+        if values2 is None:
+            raise ModelError(f"stability_map: param2 = {name2!r} needs values2 (its grid, SI)")
+        vals2 = guards.value_grid(values2, f"values2 of {name2!r}", min_size=2)
+        guards.check_size(f"stability_map: {values.size:,} values × {vals2.size:,} values2",
+                          values.size * vals2.size, "map_points")
+        stacks = [stack_models(family_at(family, param2, v), param, values) for v in vals2]
+        grid, model, vals, cols_n = _ParamColumns(stacks, speeds[0]), stacks[0].model, stacks[0].values, len(vals2)
+    nv, ns = len(vals), cols_n
+    if mode == "full":
+        a = _abscissa_grid(model, grid, (nv, ns), Progress(nv, f"stability map {name}", progress))
+        return StabilityMap(name, vals, speeds, a, a <= UNSTABLE_TOL, "full", nv * ns, name2, vals2)
+
+    a = np.full((nv, ns), np.nan)
+    stable = np.zeros((nv, ns), dtype=bool)
+    count = 0
+
+    def lattice(n, stride):
+        return np.unique(np.r_[np.arange(0, n, stride), n - 1])
+
+    def evaluate(rr, cc):
+        """Evaluate the grid points rr × cc (a lattice) not yet known."""
+        R, C = np.meshgrid(rr, cc, indexing="ij")
+        evaluate_points(R.ravel(), C.ravel())
+
+    def evaluate_points(R, C):
+        nonlocal count
+        todo = np.isnan(a[R, C])
+        if todo.any():
+            pts = np.unique(np.stack([R[todo], C[todo]], axis=1), axis=0)
+            a[pts[:, 0], pts[:, 1]] = _abscissa(model, grid, pts[:, 0], pts[:, 1])
+            count += len(pts)
+
+    def evaluate_cells(mask):
+        """Evaluate the four corners of every cell in ``mask`` (one batched call)."""
+        i, j = np.nonzero(mask)
+        R = np.concatenate([rows[i], rows[i], rows[i + 1], rows[i + 1]])
+        C = np.concatenate([cols[j], cols[j + 1], cols[j], cols[j + 1]])
+        evaluate_points(R, C)
+
+    stride = 1 << max(0, int(np.floor(np.log2(max(1, int(coarse))))))
+    rows, cols = lattice(nv, stride), lattice(ns, stride)
+    evaluate(rows, cols)
+    candidate = np.ones((len(rows) - 1, len(cols) - 1), dtype=bool)
+    with Progress(int(np.log2(stride)) + 1, f"stability map {name} (adaptive)", progress) as bar:
+        while True:
+            S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
+            mixed = candidate & ((S[:-1, :-1] != S[1:, :-1]) | (S[:-1, :-1] != S[:-1, 1:])
+                                 | (S[:-1, :-1] != S[1:, 1:]))
+            # refine the mixed cells and their neighbours: a boundary that bulges into
+            # a cell next to a mixed one is caught even if that cell's corners agree
+            active = binary_dilation(mixed, np.ones((3, 3), dtype=bool)) if mixed.any() else mixed
+            missing = active & ~candidate
+            if missing.any():                              # evaluate the newly added cells' corners
+                evaluate_cells(missing)
+                S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
+            for i, j in zip(*np.nonzero(~active & candidate)):   # uniform cells: paint them
+                stable[rows[i]:rows[i + 1] + 1, cols[j]:cols[j + 1] + 1] = S[i, j]
+            bar.update()
+            if stride == 1 or not active.any():
+                break
+            stride //= 2
+            fr, fc = lattice(nv, stride), lattice(ns, stride)
+            pr = np.clip(np.searchsorted(rows, fr[:-1], side="right") - 1, 0, len(rows) - 2)
+            pc = np.clip(np.searchsorted(cols, fc[:-1], side="right") - 1, 0, len(cols) - 2)
+            candidate = active[np.ix_(pr, pc)]
+            rows, cols = fr, fc
+            evaluate_cells(candidate)
+    known = ~np.isnan(a)
+    stable[known] = a[known] <= UNSTABLE_TOL
+    return StabilityMap(name, vals, speeds, a, stable, "adaptive", count, name2, vals2)
+
+

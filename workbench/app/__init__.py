@@ -1,0 +1,1 @@
+"""The application: study files, the command line, the report and its figures."""

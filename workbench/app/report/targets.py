@@ -1,0 +1,138 @@
+"""The targets of a whole-range design, each checked and said: met, or missed by how much.
+
+For every fixed or speed-scheduled design of the study (per vehicle): the certificate over
+the certification range; stability on the study's speed range (dense grid, closed loop);
+least damping over 20–600 ft/s; at each study speed the loop margins at every actuator
+(GM ≥ 6 dB both sides, |PM| ≥ 45°), the multi-loop disk margin (≥ 0.5), the control
+power (≤ 1 hp), the steady-curving error (≤ the passive vehicle's) and the RMS tracking
+error and ASD hunting peak against every thesis design of the same vehicle that is stable
+at that speed."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from plants.units import FT, INCH, MPH
+
+from workbench.analysis.compare import curving_factor, unusable_note
+from workbench.app.report.markdown import fmt, table
+
+THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
+WHOLE_RANGE = ("fixed", "scheduled")
+#: Why a whole-range design can miss a target: what its method optimises and what it leaves
+#: as an outcome (said under the table whenever a target is missed).
+WHY = {
+    "fixed": ("Why: one structured law (the same matrices at every speed, a wash-out keeping curving) is "
+              "tuned first for the worst damping over the tuning range with the loop margins as penalties at "
+              "the design speeds, then for the worst H2 cost there; tracking and ASD are what it gives up "
+              "against laws that need to hold over a narrower range only."),
+    "scheduled": ("Why: the LPV synthesis minimises one bound γ on the H∞ norm of the weighted performance "
+                  "channels with Lyapunov matrices common to the whole schedule; loop margins and control power "
+                  "are not constraints of that convex problem but outcomes of the weights (the study file's "
+                  "`weights`)."),
+}
+_HOW = {"common": "common Lyapunov matrix (vertex LMIs)", "affine": "Lyapunov matrix affine in 1/V (vertex LMIs)",
+        "piecewise": "Lyapunov matrix piecewise affine in 1/V (Lyapunov equations, no SDP)"}
+
+
+def _fmt_inf(x):
+    """A margin: ∞ where no crossing exists (the loop never reaches −1 that way)."""
+    return "∞" if x == math.inf else fmt(x, 3)
+
+
+def _db(g):
+    return math.inf if g is None else 20 * math.log10(g)
+
+
+def _least_damping(design, lo, hi):
+    from workbench.analysis.scorecard import damping_ratios
+    from workbench.closedloop import closed_loop
+    V = np.linspace(lo, hi, 600)
+    A = closed_loop(design.family).system_matrices(V)
+    z = damping_ratios(np.linalg.eigvals(A)).min(axis=-1)
+    k = int(np.argmin(z))
+    return float(z[k]), float(V[k])
+
+
+def targets_md(results, study, cert_items=None) -> list:
+    by_name = {r["name"]: r for r in results}
+    certs = {name: (c, own) for name, c, _, _, own in (cert_items or [])}
+    md = []
+    for d in study.designs:
+        if d.synthesis is None or d.synthesis.method not in WHOLE_RANGE or d.name not in by_name:
+            continue
+        r = by_name[d.name]
+        vehicle = (d.family["carbody"], d.family["truck"], d.family["yaw_secondary"])
+        peers = [x for x in study.designs if (x.family["carbody"], x.family["truck"], x.family["yaw_secondary"])
+                 == vehicle and x.controller.get("type", "none") in THESIS_TYPES and x.name in by_name]
+        passive = next((by_name[x.name] for x in peers if x.controller.get("type", "none") == "none"), None)
+        rows, unusable = [], []
+
+        def add(what, ok, detail):
+            rows.append([what, "met" if ok else "**NOT met**", detail])
+
+        if d.name in certs:
+            c, own = certs[d.name]
+            ok = c.certified or (own is not None and own["certified"])
+            how = (_HOW.get(c.lyapunov, c.lyapunov) + ", re-checked" if c.certified else
+                   "the synthesis's Lyapunov matrix, re-checked" if ok else "; ".join(c.reasons)[:300])
+            if not ok and own is not None:
+                m = min(own["margins"].values())
+                how += (f"; the synthesis's own Lyapunov matrix holds with margin {fmt(m, 3)}, below the "
+                        f"threshold {own['threshold']:.0e}" if m > 0 else
+                        f"; the synthesis's own Lyapunov matrix fails on the vehicle model (margin {fmt(m, 3)})")
+            add(f"certified stable {fmt(study.certify_range[0] / FT)}–{fmt(study.certify_range[1] / FT)} ft/s", ok, how)
+        st = r["stability"]
+        lo, hi = r["critical"]["speed_range_m_s"]
+        add(f"stable on a dense grid {fmt(lo / FT)}–{fmt(hi / FT)} ft/s", st["stable_over_range"],
+            f"{st['grid_points']} points; max Re λ {fmt(st['max_real_part_per_s'])} 1/s")
+        zmin, zat = _least_damping(d, 20 * FT, 600 * FT)
+        add("least damping ≥ 0.05 over 20–600 ft/s (600-point grid)", zmin >= 0.05,
+            f"ζ = {fmt(zmin)} at {fmt(zat / FT)} ft/s" + ("" if zmin >= 0.05 else f" (short by {fmt(0.05 - zmin)})"))
+        for i, v in enumerate(study.speeds):
+            s = r["speeds"][i]
+            mph = f"{fmt(v / MPH, 3)} mph"
+            if not s["stable"]:
+                add(f"{mph}: stable", False, s["status"])
+                continue
+            gu = min(_db(m["gain_margin_upper"]) for m in s["margins"].values())
+            gl = min(-_db(m["gain_margin_lower"]) if m["gain_margin_lower"] is not None else math.inf
+                     for m in s["margins"].values())
+            pm = min(abs(m["phase_margin_deg"]) if m["phase_margin_deg"] is not None else math.inf
+                     for m in s["margins"].values())
+            add(f"{mph}: GM ≥ 6 dB both sides, |PM| ≥ 45° at each actuator", gu >= 6 and gl >= 6 and pm >= 45,
+                f"worst GM +{_fmt_inf(gu)} / −{_fmt_inf(gl)} dB, worst |PM| {_fmt_inf(pm)}°")
+            ml = (s.get("multiloop") or {}).get("disk_alpha")
+            add(f"{mph}: multi-loop disk margin ≥ 0.5", ml is not None and ml >= 0.5, f"α = {fmt(ml, 3)}")
+            add(f"{mph}: control power ≤ 1 hp", s["control_power_hp"] <= 1.0, f"{fmt(s['control_power_hp'])} hp")
+            if passive is not None and s.get("curving_yR_m2") and passive["speeds"][i].get("curving_yR_m2"):
+                mine = s["curving_yR_m2"]
+                ref = passive["speeds"][i]["curving_yR_m2"]
+                worst = max(abs(mine[k]) / abs(ref[k]) for k in mine)
+                bad = unusable_note(curving_factor(s, passive["speeds"][i]))
+                if bad:
+                    unusable.append(f"{mph} ({bad})")
+                add(f"{mph}: steady curving ≤ passive", worst <= 1 + 1e-9,
+                    f"worst truck |y_b·R| = {fmt(worst, 6)} × passive" + (f"; **{bad}**" if bad else ""))
+            te = max(s["rms_te_m"].values()) / INCH
+            for p in peers:
+                ps = by_name[p.name]["speeds"][i]
+                if not ps["stable"]:
+                    continue
+                pte = max(ps["rms_te_m"].values()) / INCH
+                add(f"{mph}: RMS TE below {p.name}", te < pte, f"{fmt(te)} in vs {fmt(pte)} in ({fmt(te / pte, 3)}×)")
+                add(f"{mph}: ASD hunting peak below {p.name}", s["asd_peak_g2_per_hz"] < ps["asd_peak_g2_per_hz"],
+                    f"{fmt(s['asd_peak_g2_per_hz'])} vs {fmt(ps['asd_peak_g2_per_hz'])} g²/Hz "
+                    f"({fmt(s['asd_peak_g2_per_hz'] / ps['asd_peak_g2_per_hz'], 3)}×)")
+        met = sum(1 for x in rows if x[1] == "met")
+        md += [f"### Targets: {d.name}", "",
+               f"{met} of {len(rows)} targets met. Where one is not, the row says by how much."
+               + (f" **Unusable in curves** at {'; '.join(unusable)}." if unusable else ""), ""]
+        md.append(table(["target", "verdict", "achieved"], rows))
+        md.append("")
+        if met < len(rows):
+            md += [WHY[d.synthesis.method], ""]
+    if md:
+        md = ["## Whole-range designs against their targets", ""] + md
+    return md
