@@ -280,3 +280,29 @@ def test_two_designs_saved_under_one_file_name_are_refused_before_writing(tmp_pa
     files = controller_files(SimpleNamespace(designs=[design("fixed A")]), tmp_path)
     assert files == {"fixed A": "controllers/whole-range-fixed-lmo.mat"}
     assert (tmp_path / files["fixed A"]).is_file()
+
+
+def test_tracking_figure_leaves_out_a_speed_whose_integral_does_not_converge(baseline, monkeypatch):
+    """A speed where the RMS tracking integral does not converge (the 46-state RPB H∞ design
+    at 5 m/s has a closed-loop pole at −0.0027 1/s) is left out of the figure and named;
+    the others keep exactly the numbers rms_tracking_error gives for them."""
+    import numpy as np
+
+    import workbench
+    from plants import ModelError
+    from workbench.report import render
+    model = workbench.as_model(dict(params=baseline, carbody="lmo"))
+    real = render.rms_tracking_error
+
+    def fails_at_5(m, V, output=None):
+        if np.any(np.isclose(np.atleast_1d(V), 5.0)):
+            raise ModelError("speed 5 m/s: RMS tracking error did not converge to rtol=0.0001")
+        return real(m, V, output=output)
+
+    monkeypatch.setattr(render, "rms_tracking_error", fails_at_5)
+    te, left = render._tracking_curve(model, np.array([5.0, 20.0, 40.0]), "te")
+    assert left == [5.0]
+    assert np.allclose(te.speeds, [20.0, 40.0])
+    assert np.allclose(te.rms_m, real(model, [20.0, 40.0], output="te").rms_m, rtol=0, atol=0)
+    md = render._tracking_md({"speeds": [], "tracking_figure_omits_m_s": left}, {})
+    assert any("leaves out 16 ft/s" in line for line in md)

@@ -81,10 +81,31 @@ def analyze(design, study):
     Vt = np.linspace(max(study.speed_range[0], 5.0), study.speed_range[1], 8)
     Vt = Vt[spectral_abscissa(model, Vt) < -1e-3]
     te_out = "te" if "te" in model.outputs else "te2"
-    objs["tracking"] = rms_tracking_error(model, Vt, output=te_out) if len(Vt) else None
+    objs["tracking"], res["tracking_figure_omits_m_s"] = _tracking_curve(model, Vt, te_out)
     objs["loops"] = {(a, v): broken_loop(model, v, a)[0] for a in fed for v in V
                      if sc.row(v)["stable"]}
     return res, objs
+
+
+def _tracking_curve(model, V, output):
+    """(RMS tracking error along the figure's speeds V (m/s), speeds left out).  A speed whose
+    integral does not converge — a closed-loop pole so slow (|Re λ| of a few 1e-3 1/s, e.g. a
+    high-order H∞ controller at 5 m/s) that the frequency grid cannot resolve it — is left out
+    of the figure and named, never drawn with an unconverged number."""
+    from plants import ModelError
+    try:
+        return (rms_tracking_error(model, V, output=output) if len(V) else None), []
+    except ModelError:
+        pass
+    ok = []
+    for v in V:
+        try:
+            rms_tracking_error(model, [v], output=output)
+            ok.append(float(v))
+        except ModelError:
+            continue
+    left = [float(v) for v in V if float(v) not in ok]
+    return (rms_tracking_error(model, ok, output=output) if ok else None), left
 
 
 def scheduled_of(design):
@@ -285,6 +306,11 @@ def _tracking_md(res, figs):
         if key in figs:
             md.append(f"![{key}]({figs[key]})")
             md.append("")
+    left = res.get("tracking_figure_omits_m_s")
+    if left:
+        md += [f"The tracking figure leaves out {', '.join(f'{v / FT:.0f} ft/s' for v in left)}: the RMS "
+               "integral did not converge there to its tolerance (a closed-loop pole too slow for the "
+               "frequency grid).", ""]
     rows = []
     for r in res["speeds"]:
         yR = r.get("curving_yR_m2") or {}
