@@ -15,14 +15,24 @@ import warnings
 _MOVED: dict = {}
 
 
+def _new_name(fullname):
+    """The new path of ``fullname`` (a moved module, or a module inside a moved package)."""
+    if fullname in _MOVED:
+        return _MOVED[fullname]
+    for old, new in _MOVED.items():
+        if fullname.startswith(old + "."):
+            return new + fullname[len(old):]
+    return None
+
+
 class _MovedFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     def find_spec(self, fullname, path, target=None):
-        if fullname in _MOVED:
+        if _new_name(fullname) is not None:
             return importlib.util.spec_from_loader(fullname, self)
         return None
 
     def create_module(self, spec):
-        new = _MOVED[spec.name]
+        new = _new_name(spec.name)
         warnings.warn(f"{spec.name} has moved to {new}; import it from there (the old path goes in the "
                       "next release)", DeprecationWarning, stacklevel=2)
         return importlib.import_module(new)
