@@ -8,7 +8,7 @@ from .scheduled import SCHEDULE_RULE, ScheduledController
 from .steering import relative_steering, steering_scale
 from .systems import close_loop, relative_steering_controller
 
-from plants.moved import register_moved
+from plants.exports import register_moved
 
 register_moved({"controllers.design.lpv": "controllers.design.lpv_synthesis",
                 "controllers.design.schedule": "controllers.scheduled"})

@@ -11,9 +11,7 @@ Every analysis returns a result object (arrays, numbers, units in the field name
 imported on first use (PEP 562), so ``import workbench`` — and the start-up of the
 ``railwb`` command, before it can handle Ctrl-C — costs nothing until one is asked for.
 """
-import importlib
-
-from plants.moved import register_moved
+from plants.exports import lazy_exports, register_moved
 
 #: public name → the module that defines it
 _EXPORTS = {
@@ -87,18 +85,4 @@ register_moved({
 })
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        value = getattr(importlib.import_module(_EXPORTS[name]), name)
-        globals()[name] = value
-        return value
-    try:                                          # a subpackage: workbench.analysis, …
-        return importlib.import_module(f"{__name__}.{name}")
-    except ModuleNotFoundError as exc:
-        if exc.name != f"{__name__}.{name}":
-            raise
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -1,6 +1,6 @@
 """``python -m workbench`` is the ``railwb`` command line."""
 import sys
 
-from workbench.app.cli import main
+from workbench.app.entry import main
 
 sys.exit(main())
