@@ -13,6 +13,7 @@ import scipy.linalg as sl
 from scipy.optimize import minimize_scalar
 
 from plants import ModelError
+from plants.numerics.balancing import balance_matrix, similar
 from plants.numerics.lti_response import Response
 
 
@@ -73,9 +74,9 @@ def rms_per_output(A, B, C) -> np.ndarray:
 
 
 def balanced(A, B, C):
-    """A diagonal similarity that balances A (LAPACK gebal, no permutation), applied."""
-    _, (s, _) = sl.matrix_balance(A, permute=False, separate=True)
-    return A * (1 / s)[:, None] * s[None, :], B / s[:, None], C * s[None, :]
+    """(A, B, C) under the diagonal similarity that balances A (LAPACK gebal, no
+    permutation; :mod:`plants.numerics.balancing`)."""
+    return similar(A, B, C, balance_matrix(A))
 
 
 def hinf_norm(A, B, C, D, *, sweep: bool = True) -> dict:

@@ -18,7 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from slycot import tb01id
+
+from plants.numerics.balancing import balance_system
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,7 +70,7 @@ def scale(problem) -> ScaledPlant:
     D22 = D22 * u_ref[None, :] / y_ref[:, None]
     n = A.shape[0]
     B, C = np.hstack([B1, B2]), np.vstack([C1, C2])
-    _, As, Bs, Cs, T = tb01id(n, B.shape[1], C.shape[0], 0.0, A.copy(), B.copy(), C.copy(), job="A")
+    As, Bs, Cs, T = balance_system(A, B, C)
     nw, nz = B1.shape[1], C1.shape[0]
     return ScaledPlant(As, Bs[:, :nw], Bs[:, nw:], Cs[:nz], Cs[nz:], D11, D12, D21, D22,
                        np.asarray(T, float), u_ref, y_ref)

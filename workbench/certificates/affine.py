@@ -14,9 +14,9 @@ import math
 from collections.abc import Mapping
 
 import numpy as np
-import scipy.linalg as sl
 
 from plants import ModelError
+from plants.numerics.balancing import balance_matrix
 from plants.params import field_names, field_units
 from plants.units import speed_to_si, to_si
 
@@ -62,8 +62,7 @@ def balancing(matrices) -> tuple[np.ndarray, float]:
     formed without rounding.
     """
     A = np.asarray(matrices, dtype=float)
-    _, (s, _) = sl.matrix_balance(np.abs(A).sum(axis=0), permute=False, separate=True)
-    s = np.asarray(s, dtype=float)
+    s = balance_matrix(np.abs(A).sum(axis=0))
     norm = max(np.linalg.norm(a, 2) for a in scaled(A, s, 1.0))
     w0 = 2.0 ** round(math.log2(norm)) if norm > 0 else 1.0
     return s, w0
