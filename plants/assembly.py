@@ -1,16 +1,18 @@
 """Assemble the second-order model from its components (thesis Ch. 3 and 6).
 
-Components, each added once:
+Components, each added once by its own function (:func:`assemble` composes them):
 
-* carbody inertia — Eqs. 3.3.1–3.3.3 (LMO: φ_c ≡ 0);
+* carbody inertia — Eqs. 3.3.1–3.3.3 (LMO: φ_c ≡ 0) — :func:`add_carbody`;
 * secondary lateral spring/damper per truck — Eq. 3.4.1, acting on the
-  relative displacement y_b − y_cb with y_cb = y_c ± Lφ_c (Eq. 3.7.1);
+  relative displacement y_b − y_cb with y_cb = y_c ± Lφ_c (Eq. 3.7.1) —
+  :func:`add_secondary_lateral`;
 * secondary yaw — Eq. 3.4.2 (K-B parallel) or Eq. 3.4.3 (K-B series, through a
-  massless junction node φ_s with T_b = −K_b(φ_b − φ_s));
+  massless junction node φ_s with T_b = −K_b(φ_b − φ_s)) — :func:`add_secondary_yaw`;
 * truck creep and gravitational stiffness — Eq. 3.5.14 (RC) and Eq. 3.5.18
-  (RIW, i.e. k_s → k², α → 0, Eqs. 3.5.19–3.5.20);
+  (RIW, i.e. k_s → k², α → 0, Eqs. 3.5.19–3.5.20) — :func:`add_truck`;
 * actuators F_bc, T_bc between truck and carbody, and the general 18-gain
-  controller of Eqs. 6.2.1–6.2.2, which modifies M, C and K.
+  controller of Eqs. 6.2.1–6.2.2, which modifies M, C and K — :func:`add_actuators`,
+  :func:`add_control_law`; outputs — :func:`_outputs`, :func:`effort_outputs`.
 """
 from __future__ import annotations
 
@@ -36,6 +38,150 @@ def _choice(name, value, allowed):
     return value.lower()
 
 
+class _Terms:
+    """The model being assembled: its layout (degrees of freedom, rail inputs, actuators)
+    and the matrices M, C0, C1, K, F0, F1, G that each component adds its terms to."""
+
+    def __init__(self, carbody: str, yaw_secondary: str, p: VehicleParams):
+        self.sfx = [""] if carbody == "lmo" else ["1", "2"]
+        dofs, vels = ["y_c"], ["v_c"]
+        if carbody == "rpb":
+            dofs += ["phi_c"]
+            vels += ["omega_c"]
+        for s in self.sfx:
+            dofs += [f"y_b{s}", f"phi_b{s}"]
+            vels += [f"v_b{s}", f"omega_b{s}"]
+        if yaw_secondary == "series":
+            for s in self.sfx:
+                dofs.append(f"phi_s{s}")
+                vels.append(f"omega_s{s}")
+        self.dofs, self.vels = dofs, vels
+        self.n = n = len(dofs)
+        self.idx = {d: i for i, d in enumerate(dofs)}
+        self.rail, self.offsets = [], []
+        for j, s in enumerate(self.sfx):
+            self.rail += [f"w_f{s}", f"w_r{s}"]
+            self.offsets += [2.0 * p.L * j, 2.0 * p.L * j + p.wheelbase]
+        self.nw = nw = len(self.rail)
+        self.actuators = [f"F_bc{s}" for s in self.sfx] + [f"T_bc{s}" for s in self.sfx]
+        self.M = np.zeros((n, n))
+        self.C0 = np.zeros((n, n))
+        self.C1 = np.zeros((n, n))
+        self.K = np.zeros((n, n))
+        self.F0 = np.zeros((n, nw))
+        self.F1 = np.zeros((n, nw))
+        self.G = np.zeros((n, len(self.actuators)))
+        self.sensors = {}
+
+    def e(self, name) -> np.ndarray:
+        """Unit row on degree of freedom ``name`` (zero if the model has none, e.g. φ_c of the LMO)."""
+        v = np.zeros(self.n)
+        if name in self.idx:
+            v[self.idx[name]] = 1.0
+        return v
+
+
+def add_carbody(t: _Terms, p: VehicleParams, carbody: str) -> None:
+    """Carbody inertia (Eqs. 3.3.1–3.3.3): LMO lateral mass only (φ_c ≡ 0), RPB mass and yaw inertia."""
+    if carbody == "lmo":
+        t.M[t.idx["y_c"], t.idx["y_c"]] = p.m_c
+    else:
+        t.M[t.idx["y_c"], t.idx["y_c"]] = 2.0 * p.m_c
+        t.M[t.idx["phi_c"], t.idx["phi_c"]] = p.I_c
+
+
+def truck_sensors(t: _Terms, p: VehicleParams, j: int, s: str) -> dict:
+    """The displacement rows of truck ``j`` (suffix ``s``) and of its carbody attachment point."""
+    side = 1.0 if j == 0 else -1.0
+    yb, pb = t.e(f"y_b{s}"), t.e(f"phi_b{s}")
+    ycb = t.e("y_c") + side * p.L * t.e("phi_c")          # Eq. 3.7.1 (LMO: y_cb = y_c)
+    t.sensors[s] = {"y_b": yb, "y_cb": ycb, "phi_b": pb, "phi_c": t.e("phi_c")}
+    return t.sensors[s]
+
+
+def add_secondary_lateral(t: _Terms, p: VehicleParams, sen: dict) -> None:
+    """Secondary lateral spring and damper (Eq. 3.4.1) on y_b − y_cb."""
+    r_lat = sen["y_b"] - sen["y_cb"]                   # relative lateral displacement
+    t.K += p.K_c * np.outer(r_lat, r_lat)
+    t.C0 += p.B_c * np.outer(r_lat, r_lat)
+
+
+def add_secondary_yaw(t: _Terms, p: VehicleParams, yaw_secondary: str, sen: dict, s: str) -> None:
+    """Secondary yaw: K-B parallel (Eq. 3.4.2) or K-B series (Eq. 3.4.3, through the
+    massless junction node φ_s with T_b = −K_b(φ_b − φ_s))."""
+    pb, phic = sen["phi_b"], sen["phi_c"]
+    if yaw_secondary == "parallel":                    # Eq. 3.4.2
+        r_yaw = pb - phic                              # relative yaw
+        t.K += p.K_b * np.outer(r_yaw, r_yaw)
+        t.C0 += p.B_b * np.outer(r_yaw, r_yaw)
+    else:                                              # Eq. 3.4.3 via junction node
+        ps = t.e(f"phi_s{s}")
+        t.K += p.K_b * np.outer(pb - ps, pb - ps)
+        t.C0 += p.B_b * np.outer(ps - phic, ps - phic)
+
+
+def add_truck(t: _Terms, p: VehicleParams, truck: str, j: int, s: str) -> None:
+    """Truck inertia, creep (× 1/V in C1, rail-velocity terms in F1) and gravitational
+    stiffness: Eq. 3.5.14 (RC) or Eq. 3.5.18 (RIW: k_s → k², α → 0, Eqs. 3.5.19–3.5.20)."""
+    k_s = p.k_s(truck)
+    alpha = p.alpha if truck == "rc" else 0.0
+    kh = p.k * p.h
+    c_lat = 4.0 * p.f                    # × 1/V: lateral creep damping
+    c_yaw = 4.0 * p.f * p.h**2 * k_s     # × 1/V: yaw creep damping
+    k_cross = 4.0 * p.f * p.h * alpha / p.r_0
+    M, C1, K, F0, F1 = t.M, t.C1, t.K, t.F0, t.F1
+    iy, ip = t.idx[f"y_b{s}"], t.idx[f"phi_b{s}"]
+    M[iy, iy] = p.m_b
+    M[ip, ip] = p.I_b
+    C1[iy, iy] += c_lat
+    K[iy, iy] += 4.0 * p.K_L
+    K[iy, ip] += -4.0 * p.f
+    C1[ip, ip] += c_yaw
+    K[ip, iy] += k_cross
+    K[ip, ip] += 4.0 * p.K_L * kh**2
+    jf, jr = 2 * j, 2 * j + 1
+    F0[iy, [jf, jr]] += 2.0 * p.K_L
+    F1[iy, [jf, jr]] += 2.0 * p.f
+    F0[ip, jf] += 0.5 * k_cross + 2.0 * p.K_L * kh
+    F0[ip, jr] += 0.5 * k_cross - 2.0 * p.K_L * kh
+    F1[ip, jf] += 2.0 * p.f * kh
+    F1[ip, jr] += -2.0 * p.f * kh
+
+
+def add_actuators(t: _Terms, sen: dict, s: str) -> None:
+    """Actuators F_bc, T_bc between truck and carbody, massless: the reaction acts on the
+    carbody at the attachment point."""
+    t.G[:, t.actuators.index(f"F_bc{s}")] = sen["y_b"] - sen["y_cb"]
+    t.G[:, t.actuators.index(f"T_bc{s}")] = sen["phi_b"] - sen["phi_c"]
+
+
+def add_control_law(t: _Terms, D: dict) -> list:
+    """The general controller (Eqs. 6.2.1–6.2.2), u = Σ_d U_d q^(d), moved to the left side
+    (K −= G U₀, C0 −= G U₁, M −= G U₂); returns [U₀, U₁, U₂]."""
+    U = [np.zeros((len(t.actuators), t.n)) for _ in range(3)]
+    for name, (act, order, signal, sign) in GAIN_TERMS.items():
+        if D[name] == 0.0:
+            continue
+        for s in t.sfx:
+            row = t.actuators.index(("F_bc" if act == "F" else "T_bc") + s)
+            U[order][row] += sign * D[name] * t.sensors[s][signal]
+    t.K = t.K - t.G @ U[0]
+    t.C0 = t.C0 - t.G @ U[1]
+    t.M = t.M - t.G @ U[2]
+    return U
+
+
+def effort_outputs(t: _Terms, U) -> dict:
+    """Outputs F_act…, T_act…: the controller effort U q of each actuator."""
+    out = {}
+    for k, name in enumerate(t.actuators):
+        unit = "N" if name.startswith("F") else "N*m"
+        act = name.replace("_bc", "_act")
+        out[act] = Output(act, unit, f"controller effort {name} = U q (Eqs. 6.2.1-6.2.2)",
+                          U[0][k], U[1][k], U[2][k], np.zeros(t.nw))
+    return out
+
+
 def assemble(params: VehicleParams, carbody: str = "lmo", truck: str = "rc",
              yaw_secondary: str = "parallel", gains=None) -> SecondOrderModel:
     """Second-order model of one vehicle configuration (speed-independent).
@@ -54,6 +200,10 @@ def assemble(params: VehicleParams, carbody: str = "lmo", truck: str = "rc",
     gains : mapping of D1…D18 (SI) or None
         General controller of Eqs. 6.2.1–6.2.2.  For LMO the carbody-yaw gains
         D8, D10, D12, D16–D18 have nothing to act on (φ_c ≡ 0).
+
+    The components add their terms in this order (which fixes the floating-point sums):
+    carbody, then per truck its secondary lateral, secondary yaw, truck creep and
+    gravity and actuators, then the control law and the outputs.
     """
     if not isinstance(params, VehicleParams):
         raise ModelError(f"params: expected VehicleParams, got {type(params).__name__}")
@@ -67,125 +217,26 @@ def assemble(params: VehicleParams, carbody: str = "lmo", truck: str = "rc",
         )
     D = dict(zip(GAIN_NAMES, gain_vector(gains)))
     p = params
-    n_trucks = 1 if carbody == "lmo" else 2
-    sfx = [""] if n_trucks == 1 else ["1", "2"]
+    t = _Terms(carbody, yaw_secondary, p)
+    add_carbody(t, p, carbody)
+    for j, s in enumerate(t.sfx):
+        sen = truck_sensors(t, p, j, s)
+        add_secondary_lateral(t, p, sen)
+        add_secondary_yaw(t, p, yaw_secondary, sen, s)
+        add_truck(t, p, truck, j, s)
+        add_actuators(t, sen, s)
+    U = add_control_law(t, D)
 
-    dofs, vels = ["y_c"], ["v_c"]
-    if carbody == "rpb":
-        dofs += ["phi_c"]
-        vels += ["omega_c"]
-    for s in sfx:
-        dofs += [f"y_b{s}", f"phi_b{s}"]
-        vels += [f"v_b{s}", f"omega_b{s}"]
-    if yaw_secondary == "series":
-        for s in sfx:
-            dofs.append(f"phi_s{s}")
-            vels.append(f"omega_s{s}")
-    n = len(dofs)
-    idx = {d: i for i, d in enumerate(dofs)}
-
-    def e(name):
-        v = np.zeros(n)
-        if name in idx:
-            v[idx[name]] = 1.0
-        return v
-
-    rail = []
-    offsets = []
-    for j, s in enumerate(sfx):
-        rail += [f"w_f{s}", f"w_r{s}"]
-        offsets += [2.0 * p.L * j, 2.0 * p.L * j + p.wheelbase]
-    nw = len(rail)
-    actuators = [f"F_bc{s}" for s in sfx] + [f"T_bc{s}" for s in sfx]
-
-    M = np.zeros((n, n))
-    C0 = np.zeros((n, n))
-    C1 = np.zeros((n, n))
-    K = np.zeros((n, n))
-    F0 = np.zeros((n, nw))
-    F1 = np.zeros((n, nw))
-    G = np.zeros((n, len(actuators)))
-
-    # carbody inertia (Eqs. 3.3.1-3.3.3)
-    if carbody == "lmo":
-        M[idx["y_c"], idx["y_c"]] = p.m_c
-    else:
-        M[idx["y_c"], idx["y_c"]] = 2.0 * p.m_c
-        M[idx["phi_c"], idx["phi_c"]] = p.I_c
-
-    k_s = p.k_s(truck)
-    alpha = p.alpha if truck == "rc" else 0.0
-    kh = p.k * p.h
-    c_lat = 4.0 * p.f                    # × 1/V: lateral creep damping
-    c_yaw = 4.0 * p.f * p.h**2 * k_s     # × 1/V: yaw creep damping
-    k_cross = 4.0 * p.f * p.h * alpha / p.r_0
-
-    sensors = {}
-    for j, s in enumerate(sfx):
-        side = 1.0 if j == 0 else -1.0
-        yb, pb = e(f"y_b{s}"), e(f"phi_b{s}")
-        ycb = e("y_c") + side * p.L * e("phi_c")          # Eq. 3.7.1 (LMO: y_cb = y_c)
-        phic = e("phi_c")
-        sensors[s] = {"y_b": yb, "y_cb": ycb, "phi_b": pb, "phi_c": phic}
-        r_lat = yb - ycb                                   # relative lateral displacement
-        r_yaw = pb - phic                                  # relative yaw
-        # secondary lateral (Eq. 3.4.1): generalized force = F_b * r_lat
-        K += p.K_c * np.outer(r_lat, r_lat)
-        C0 += p.B_c * np.outer(r_lat, r_lat)
-        # secondary yaw
-        if yaw_secondary == "parallel":                    # Eq. 3.4.2
-            K += p.K_b * np.outer(r_yaw, r_yaw)
-            C0 += p.B_b * np.outer(r_yaw, r_yaw)
-        else:                                              # Eq. 3.4.3 via junction node
-            ps = e(f"phi_s{s}")
-            K += p.K_b * np.outer(pb - ps, pb - ps)
-            C0 += p.B_b * np.outer(ps - phic, ps - phic)
-        # truck inertia, creep and gravity (Eqs. 3.5.14 / 3.5.18)
-        iy, ip = idx[f"y_b{s}"], idx[f"phi_b{s}"]
-        M[iy, iy] = p.m_b
-        M[ip, ip] = p.I_b
-        C1[iy, iy] += c_lat
-        K[iy, iy] += 4.0 * p.K_L
-        K[iy, ip] += -4.0 * p.f
-        C1[ip, ip] += c_yaw
-        K[ip, iy] += k_cross
-        K[ip, ip] += 4.0 * p.K_L * kh**2
-        jf, jr = 2 * j, 2 * j + 1
-        F0[iy, [jf, jr]] += 2.0 * p.K_L
-        F1[iy, [jf, jr]] += 2.0 * p.f
-        F0[ip, jf] += 0.5 * k_cross + 2.0 * p.K_L * kh
-        F0[ip, jr] += 0.5 * k_cross - 2.0 * p.K_L * kh
-        F1[ip, jf] += 2.0 * p.f * kh
-        F1[ip, jr] += -2.0 * p.f * kh
-        # actuators, massless: reaction on the carbody at the attachment point
-        G[:, actuators.index(f"F_bc{s}")] = r_lat
-        G[:, actuators.index(f"T_bc{s}")] = r_yaw
-
-    # general controller (Eqs. 6.2.1-6.2.2): u = Σ_d U_d q^(d), moved to the left side
-    U = [np.zeros((len(actuators), n)) for _ in range(3)]
-    for name, (act, order, signal, sign) in GAIN_TERMS.items():
-        if D[name] == 0.0:
-            continue
-        for s in sfx:
-            row = actuators.index(("F_bc" if act == "F" else "T_bc") + s)
-            U[order][row] += sign * D[name] * sensors[s][signal]
-    K = K - G @ U[0]
-    C0 = C0 - G @ U[1]
-    M = M - G @ U[2]
-
+    dofs = t.dofs
     massless = np.array([d.startswith("phi_s") for d in dofs])
-    outputs = _outputs(p, carbody, sfx, dofs, rail, sensors, e)
-    for k, name in enumerate(actuators):
-        unit = "N" if name.startswith("F") else "N*m"
-        act = name.replace("_bc", "_act")
-        outputs[act] = Output(act, unit, f"controller effort {name} = U q (Eqs. 6.2.1-6.2.2)",
-                              U[0][k], U[1][k], U[2][k], np.zeros(nw))
+    outputs = _outputs(p, carbody, t.sfx, dofs, t.rail, t.sensors, t.e)
+    outputs.update(effort_outputs(t, U))
     model = SecondOrderModel(
         config={"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary,
                 "gains": {k: v for k, v in D.items() if v != 0.0}},
-        params=p, dofs=tuple(dofs), velocity_names=tuple(vels), massless=massless,
-        M=M, C0=C0, C1=C1, K=K, F0=F0, F1=F1, G=G,
-        rail_inputs=tuple(rail), axle_offsets=np.array(offsets), actuators=tuple(actuators),
+        params=p, dofs=tuple(dofs), velocity_names=tuple(t.vels), massless=massless,
+        M=t.M, C0=t.C0, C1=t.C1, K=t.K, F0=t.F0, F1=t.F1, G=t.G,
+        rail_inputs=tuple(t.rail), axle_offsets=np.array(t.offsets), actuators=tuple(t.actuators),
         outputs=outputs, U=tuple(U),
     )
     model.check_mass_matrix()
