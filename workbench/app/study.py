@@ -14,7 +14,8 @@ from plants.loading import read_toml
 from plants.units import speed_to_si
 
 from workbench import guards
-from workbench.app.study_tables import Design, StudyError, _at, _check_keys, _err, _string, _vehicle  # noqa: F401
+from workbench.app.study_designs import model_designs
+from workbench.app.study_records import StudyDesign, StudyError, _at, _check_keys, _err, _string, _vehicle  # noqa: F401
 
 SECTIONS = ("stability", "root_locus", "map", "asd", "ride", "tracking", "curving", "power",
             "margins", "comparison", "designs", "certificates", "replication")
@@ -127,7 +128,6 @@ def parse_study(doc: dict, where: str = "<embedded default>", base_dir: Path | N
     section but 'replication', the thesis baseline, one RC-LMO model and one 'none'
     controller.  An empty document and a study with no designs are errors.
     """
-    from workbench.app.study_designs import model_designs
     _check_keys(doc, {"study", "vehicle", "models", "controllers", "ride_goals"}, where, "")
     if not doc:
         raise StudyError(f"{where}: the study file is empty (no [study], [vehicle], [[models]] or "

@@ -10,7 +10,7 @@ from plants.control_law import GAIN_NAMES, GAIN_UNITS
 from plants.units import to_si
 
 from workbench.app import study_synthesis as synthesis
-from workbench.app.study_tables import Design, StudyError, _at, _check_keys, _err, _string, _vehicle
+from workbench.app.study_records import StudyDesign, StudyError, _at, _check_keys, _err, _string, _vehicle
 
 #: Keys each controller type takes besides type, trucks, vehicle and name; (required).
 CONTROLLER_KEYS = {
@@ -172,7 +172,7 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
                 loop.model(default_speed)
             mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
                                       + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
-            designs.append(Design(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,
+            designs.append(StudyDesign(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,
                                   synth, bound))
             _distinct(designs, paths, f"{path} × {cpath}", where)
     if not designs:

@@ -1,7 +1,8 @@
-"""The pieces every part of the study reader shares: the error type, the study's Design
-record and the table helpers (errors carry ``FILE: key.path: …``), so that the reader
-(:mod:`.study`), the controller tables (:mod:`.study_designs`) and the designed controllers
-(:mod:`.study_synthesis`) all depend on this one module and not on each other."""
+"""The records of a study and the readers of its tables: the error type, one
+:class:`StudyDesign` per model × controller, and the table helpers (errors carry
+``FILE: key.path: …``).  The reader (:mod:`.study`) builds on the controller tables
+(:mod:`.study_designs`), which build on the designed controllers (:mod:`.study_synthesis`);
+all three use these records."""
 from __future__ import annotations
 
 import warnings
@@ -17,8 +18,9 @@ class StudyError(ValueError):
 
 
 @dataclass(frozen=True)
-class Design:
-    """One model × controller: a plant family plus how it was made."""
+class StudyDesign:
+    """One model × controller of a study: a plant family plus how it was made (its
+    ``synthesis`` is the :class:`controllers.design.Design` of a designed controller)."""
 
     name: str
     family: dict

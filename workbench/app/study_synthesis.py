@@ -11,7 +11,7 @@ from pathlib import Path
 from plants import ParameterError
 from plants.units import speed_to_si, to_si
 
-from workbench.app.study_tables import StudyError, _err
+from workbench.app.study_records import StudyError, _err
 
 PROBLEM_KEYS = ("design_speed", "sensors", "actuators", "noise", "weights", "actuator_lag",
                 "delay_bandwidth_hz")
