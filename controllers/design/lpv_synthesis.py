@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
+from dataclasses import dataclass
 
 import control as ct
 import numpy as np
@@ -200,74 +201,34 @@ def _closed_loop_lyapunov(vertices, X, Y, M, N, B2s, C2s, sc, n_plant, n_wd):
             "cond_P_scaled": float(np.linalg.cond(Ps))}
 
 
-def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, speed_range=("10 ft/s", "600 ft/s"),
-              sensors=None, noise=None, weights=None, roughness=None, washout_hz=0.05, solver="CLARABEL",
-              gamma_start=50.0, gamma_tol=0.1, trim=1.0, name=None) -> Design:
-    """Speed-scheduled LPV controller over ``speed_range`` (see module docstring); returns a
-    :class:`Design` whose ``.controller`` is a :class:`ScheduledController`
-    (``controller(speed)`` → ``control.StateSpace``; the vertex controllers in
-    ``controller.vertices``).  ``info`` records γ, the solver status and the numpy re-check
-    of every vertex LMI with the solved variables.
+@dataclass(frozen=True, eq=False)
+class ScaledLMIData:
+    """The design plant as the LMIs see it: actuators by effort level (``u_ref``), sensors by
+    noise level (``y_ref``), states by SLICOT TB01ID balancing of the vertex-summed system
+    (``sc``) and time by the power of two ``w0`` (‖Â‖ ≈ 1): A' = T⁻¹AT/w0, B' = T⁻¹B/√w0,
+    C' = CT/√w0 (same H∞ norm, frequency axis scaled).  ``As``, ``B1s`` per vertex."""
 
-    ``trim`` (0 < k ≤ 1): the implemented controller is the synthesised one with its output
-    scaled by k (C, D × k at both vertices, still affine in θ).  The γ bound and the
-    synthesis's Lyapunov matrix are for k = 1 only (``info['lyapunov']`` is then left out);
-    certify the trimmed controller with :func:`workbench.certify`.  The LPV optimum bounds
-    the worst case over the whole schedule and can be over-aggressive at the speeds that
-    matter; a trim trades that bound for margins and control power there."""
-    lo, hi = opt.speed_pair(speed_range, "speed_range")
-    if carbody not in ("lmo", "rpb"):
-        raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
-    sfx = [""] if carbody == "lmo" else ["1", "2"]
-    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in opt.names(sensors, "sensors"))
-    if len(set(kinds)) != len(kinds):
-        raise ModelError(f"sensors = {sensors!r}: each kind once (the per-truck copies are added)")
-    if "omega_c" in kinds:
-        raise ModelError("scheduled synthesis: 'omega_c' (carbody yaw-rate gyro) is not taken: the synthesis "
-                         f"uses per-truck sensors {list(DEFAULT_SENSORS)}")
-    sens = [f"{k}{s}" for s in sfx for k in kinds]
-    noise_asd = opt.noise_levels(sens, noise)
-    washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
-    gamma_start = opt.number(gamma_start, "gamma_start", lo=0)
-    gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
-    trim = opt.number(trim, "trim", lo=0, hi=1, hi_open=False)
-    import cvxpy as cp
-    if solver not in cp.installed_solvers():
-        raise ModelError(f"solver = {solver!r}: not an installed cvxpy solver ({', '.join(cp.installed_solvers())})")
-    W = weights_from(weights)
-    A_rough = plants.units.to_si(plants.presets.ROUGHNESS_A if roughness is None else roughness, "m", "roughness")
-    Vref = math.sqrt(lo * hi)
-    g = math.sqrt(math.pi * A_rough * Vref)
-    mats = [lpv_plant(params, carbody, truck, yaw_secondary, V, sens, noise_asd, W, g) for V in (hi, lo)]
-    acts, znames = mats[0][8], mats[0][9]
-    A_v = [m[0] for m in mats]
-    B1_v = [m[1] for m in mats]
-    _, _, B2, C1, C2, D11, D12, D21 = mats[0][:8]
-    for k, label in ((2, "B2"), (3, "C1"), (4, "C2"), (6, "D12"), (7, "D21")):
-        if not np.allclose(mats[0][k], mats[1][k], rtol=1e-12, atol=0):
-            raise ModelError(f"internal: {label} depends on the speed")
-    n_plant = A_v[0].shape[0]
-    n_wd = n_plant - len(plants.assemble(params, carbody, truck, yaw_secondary).dofs) * 2 + int(
-        np.sum(plants.assemble(params, carbody, truck, yaw_secondary).massless))
-    if washout_hz is not None:
-        # each measurement through s/(s + ω_w) before the controller: the implemented controller
-        # has zero static gain (steady curving is the passive vehicle's); part of the design
-        # plant, so the synthesis's guarantees cover the controller as implemented
-        # only the channels that read something in a steady curve (displacements, gyros);
-        # rates read zero there and pass straight through
-        ww = 2 * math.pi * washout_hz
-        wsel = [i for i, nm in enumerate(sens) if signals.kind(nm) not in ("dv_rel", "domega_rel")]
-        nh = len(wsel)
-        E = np.zeros((nh, C2.shape[0]))
-        E[np.arange(nh), wsel] = 1.0
-        A_v = [np.block([[A, np.zeros((n_plant, nh))], [E @ C2, -ww * np.eye(nh)]]) for A in A_v]
-        B1_v = [np.vstack([B1, E @ D21]) for B1 in B1_v]
-        B2 = np.vstack([B2, np.zeros((nh, B2.shape[1]))])
-        C1 = np.hstack([C1, np.zeros((C1.shape[0], nh))])
-        C2 = np.hstack([C2, -ww * E.T])
-    # scaling: actuators by effort level, sensors by noise level, states by SLICOT TB01ID
-    # balancing of the vertex-summed system matrix, time by w0 (‖Â‖ ≈ 1): the LMIs see
-    # A' = T⁻¹AT/w0, B' = T⁻¹B/√w0, C' = CT/√w0 (same H∞ norm, frequency axis scaled)
+    As: tuple
+    B1s: tuple
+    B2s: np.ndarray
+    C1s: np.ndarray
+    C2s: np.ndarray
+    D11: np.ndarray
+    D12s: np.ndarray
+    D21s: np.ndarray
+    sc: np.ndarray
+    w0: float
+    u_ref: np.ndarray
+    y_ref: np.ndarray
+
+    @property
+    def lmi_args(self) -> tuple:
+        """(As, B1s, B2s, C1s, C2s, D11, D12s, D21s), as :func:`_solve` and :func:`_recheck` take them."""
+        return (list(self.As), list(self.B1s), self.B2s, self.C1s, self.C2s, self.D11, self.D12s, self.D21s)
+
+
+def scale_for_lmis(A_v, B1_v, B2, C1, C2, D11, D12, D21) -> ScaledLMIData:
+    """The scalings of :class:`ScaledLMIData` of the (wash-out augmented) vertex plants."""
     from slycot import tb01id
     u_ref = 1.0 / np.abs(D12).max(axis=0)
     y_ref = np.abs(D21).max(axis=1)
@@ -284,39 +245,183 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
     B2s = (B2 / sc[:, None]) * u_ref[None, :] / r
     C1s, C2s = C1 * sc[None, :] / r, (C2 * sc[None, :]) / y_ref[:, None] / r
     D12s, D21s = D12 * u_ref[None, :], D21 / y_ref[:, None]
-    t0 = time.perf_counter()
+    return ScaledLMIData(tuple(As), tuple(B1s), B2s, C1s, C2s, D11, D12s, D21s, sc, w0, u_ref, y_ref)
 
-    def attempt(gam):
-        try:
-            out = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=gam, solver=solver, coupling=1e-2)
-        except ModelError:
-            return None
-        if out[4] != "optimal":
-            return None
-        margins = _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gam, out[1], out[2], out[3])
-        return (out, margins) if max(margins[0]) < 0 and margins[1] > 0 else None
 
-    # γ search: the smallest γ of the bounded problem (one solve, accuracy not required) brackets
-    # the bisection from below; without it, from gamma_start upwards by ×4
-    lo_g, hi_g, grow = 0.0, gamma_start, 4.0
+@dataclass(frozen=True, eq=False)
+class LPVProblem:
+    """A speed-scheduled LPV design problem, built and validated once by :meth:`build`.
+
+    The vertex design plants (θ₁ = 1/V_hi first, then θ₂ = 1/V_lo) of :func:`lpv_plant`
+    with the sensor wash-out appended, the speed-independent matrices shared by both
+    vertices, and their LMI scaling (:class:`ScaledLMIData`).  :func:`synthesize` solves it.
+
+    Attributes
+    ----------
+    speed_lo, speed_hi : m/s; ``sensors`` the per-truck sensor names, ``actuators`` and
+    ``performance`` the design plant's inputs u and outputs z; ``rail_gain`` √(π A V_ref)
+    at the geometric-mean speed; ``A_v``, ``B1_v`` per vertex and ``B2, C1, C2, D11, D12,
+    D21`` (SI, wash-out states last); ``n_plant`` the vehicle + W_d states and ``n_wd`` the
+    W_d states among them; ``washout_select`` the sensors washed out and ``E`` their selector.
+    """
+
+    params: object
+    carbody: str
+    truck: str
+    yaw_secondary: str
+    speed_lo: float
+    speed_hi: float
+    sensors: tuple
+    noise_asd: dict
+    weights: object
+    rail_gain: float
+    washout_hz: float | None
+    solver: str
+    gamma_start: float
+    gamma_tol: float
+    trim: float
+    actuators: tuple
+    performance: tuple
+    A_v: tuple
+    B1_v: tuple
+    B2: np.ndarray
+    C1: np.ndarray
+    C2: np.ndarray
+    D11: np.ndarray
+    D12: np.ndarray
+    D21: np.ndarray
+    n_plant: int
+    n_wd: int
+    washout_select: tuple
+    E: np.ndarray | None
+    scaled: ScaledLMIData
+
+    @classmethod
+    def build(cls, params, carbody="rpb", truck="rc", yaw_secondary="parallel", *,
+              speed_range=("10 ft/s", "600 ft/s"), sensors=None, noise=None, weights=None, roughness=None,
+              washout_hz=0.05, solver="CLARABEL", gamma_start=50.0, gamma_tol=0.1, trim=1.0) -> "LPVProblem":
+        """Validate the arguments of :func:`scheduled` and build the vertex plants and their scaling."""
+        lo, hi = opt.speed_pair(speed_range, "speed_range")
+        if carbody not in ("lmo", "rpb"):
+            raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
+        sens = _sensor_names(carbody, sensors)
+        noise_asd = opt.noise_levels(sens, noise)
+        washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
+        gamma_start = opt.number(gamma_start, "gamma_start", lo=0)
+        gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+        trim = opt.number(trim, "trim", lo=0, hi=1, hi_open=False)
+        import cvxpy as cp
+        if solver not in cp.installed_solvers():
+            raise ModelError(f"solver = {solver!r}: not an installed cvxpy solver ({', '.join(cp.installed_solvers())})")
+        W = weights_from(weights)
+        A_rough = plants.units.to_si(plants.presets.ROUGHNESS_A if roughness is None else roughness, "m", "roughness")
+        Vref = math.sqrt(lo * hi)
+        g = math.sqrt(math.pi * A_rough * Vref)
+        mats = [lpv_plant(params, carbody, truck, yaw_secondary, V, sens, noise_asd, W, g) for V in (hi, lo)]
+        acts, znames = mats[0][8], mats[0][9]
+        A_v = [m[0] for m in mats]
+        B1_v = [m[1] for m in mats]
+        _, _, B2, C1, C2, D11, D12, D21 = mats[0][:8]
+        for k, label in ((2, "B2"), (3, "C1"), (4, "C2"), (6, "D12"), (7, "D21")):
+            if not np.allclose(mats[0][k], mats[1][k], rtol=1e-12, atol=0):
+                raise ModelError(f"internal: {label} depends on the speed")
+        n_plant = A_v[0].shape[0]
+        model = plants.assemble(params, carbody, truck, yaw_secondary)
+        n_wd = n_plant - len(model.dofs) * 2 + int(np.sum(model.massless))
+        wsel, E = [], None
+        if washout_hz is not None:
+            A_v, B1_v, B2, C1, C2, wsel, E = _with_washout(washout_hz, sens, n_plant, A_v, B1_v, B2, C1, C2, D21)
+        scaled = scale_for_lmis(A_v, B1_v, B2, C1, C2, D11, D12, D21)
+        return cls(params, carbody, truck, yaw_secondary, lo, hi, tuple(sens), noise_asd, W, g, washout_hz,
+                   solver, gamma_start, gamma_tol, trim, tuple(acts), tuple(znames), tuple(A_v), tuple(B1_v),
+                   B2, C1, C2, D11, D12, D21, n_plant, n_wd, tuple(wsel), E, scaled)
+
+
+def _sensor_names(carbody, sensors) -> list:
+    """The per-truck sensor names of the sensor kinds asked for (default :data:`DEFAULT_SENSORS`)."""
+    sfx = [""] if carbody == "lmo" else ["1", "2"]
+    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in opt.names(sensors, "sensors"))
+    if len(set(kinds)) != len(kinds):
+        raise ModelError(f"sensors = {sensors!r}: each kind once (the per-truck copies are added)")
+    if "omega_c" in kinds:
+        raise ModelError("scheduled synthesis: 'omega_c' (carbody yaw-rate gyro) is not taken: the synthesis "
+                         f"uses per-truck sensors {list(DEFAULT_SENSORS)}")
+    return [f"{k}{s}" for s in sfx for k in kinds]
+
+
+def _with_washout(washout_hz, sens, n_plant, A_v, B1_v, B2, C1, C2, D21):
+    """The design plant with each steady-reading measurement through s/(s + ω_w).
+
+    The implemented controller then has zero static gain (steady curving is the passive
+    vehicle's); part of the design plant, so the synthesis's guarantees cover the controller
+    as implemented.  Only the channels that read something in a steady curve (displacements,
+    gyros); rates read zero there and pass straight through.  Returns the augmented
+    (A_v, B1_v, B2, C1, C2), the washed-out sensor indices and their selector E."""
+    ww = 2 * math.pi * washout_hz
+    wsel = [i for i, nm in enumerate(sens) if signals.kind(nm) not in ("dv_rel", "domega_rel")]
+    nh = len(wsel)
+    E = np.zeros((nh, C2.shape[0]))
+    E[np.arange(nh), wsel] = 1.0
+    A_v = [np.block([[A, np.zeros((n_plant, nh))], [E @ C2, -ww * np.eye(nh)]]) for A in A_v]
+    B1_v = [np.vstack([B1, E @ D21]) for B1 in B1_v]
+    B2 = np.vstack([B2, np.zeros((nh, B2.shape[1]))])
+    C1 = np.hstack([C1, np.zeros((C1.shape[0], nh))])
+    C2 = np.hstack([C2, -ww * E.T])
+    return A_v, B1_v, B2, C1, C2, wsel, E
+
+
+@dataclass(frozen=True, eq=False)
+class _LMISolution:
+    gamma: float
+    X: np.ndarray
+    Y: np.ndarray
+    verts: list
+    status: str
+    recheck: list
+    recheck_xy: float
+    steps: int
+    solve_s: float
+
+
+def _attempt(problem: LPVProblem, gam):
+    """One feasibility solve at γ = ``gam``: (solution, re-check) if optimal and re-checked, else None."""
+    lmi = problem.scaled.lmi_args
     try:
-        g_min = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=None, solver=solver, coupling=1e-2)[0]
+        out = _solve(*lmi, gamma=gam, solver=problem.solver, coupling=1e-2)
+    except ModelError:
+        return None
+    if out[4] != "optimal":
+        return None
+    margins = _recheck(*lmi, gam, out[1], out[2], out[3])
+    return (out, margins) if max(margins[0]) < 0 and margins[1] > 0 else None
+
+
+def _gamma_search(problem: LPVProblem) -> _LMISolution:
+    """γ search, then the strict margin widened at twice the smallest controller size.
+
+    The smallest γ of the bounded problem (one solve, accuracy not required) brackets the
+    bisection from below; without it, from ``gamma_start`` upwards by ×4."""
+    lmi, solver = problem.scaled.lmi_args, problem.solver
+    t0 = time.perf_counter()
+    lo_g, hi_g, grow = 0.0, problem.gamma_start, 4.0
+    try:
+        g_min = _solve(*lmi, gamma=None, solver=solver, coupling=1e-2)[0]
         if math.isfinite(g_min) and g_min > 0:
             lo_g, hi_g, grow = 0.9 * g_min, 1.25 * g_min, 1.5
     except ModelError:
         pass
     best = None
     for _ in range(6):                                          # find a feasible γ
-        best = attempt(hi_g)
+        best = _attempt(problem, hi_g)
         if best is not None:
             break
         lo_g, hi_g = hi_g, hi_g * grow
     if best is None:
         raise ModelError(f"scheduled synthesis: no γ up to {hi_g:.3g} gave a re-checked solution ({solver})")
     steps = 0
-    while hi_g - lo_g > gamma_tol * hi_g and steps < 12:
+    while hi_g - lo_g > problem.gamma_tol * hi_g and steps < 12:
         mid = 0.5 * (lo_g + hi_g)
-        got = attempt(mid)
+        got = _attempt(problem, mid)
         if got is None:
             lo_g = mid
         else:
@@ -324,14 +429,23 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
         steps += 1
     (gamma, X, Y, verts, status, size0), (recheck, recheck_xy) = (hi_g,) + best[0][1:], best[1]
     try:                                  # widen the strict margin at twice the smallest size
-        wide = _solve(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma=gamma, solver=solver, coupling=1e-2,
-                      size=2 * size0)
-        m2 = _recheck(As, B1s, B2s, C1s, C2s, D11, D12s, D21s, gamma, wide[1], wide[2], wide[3])
+        wide = _solve(*lmi, gamma=gamma, solver=solver, coupling=1e-2, size=2 * size0)
+        m2 = _recheck(*lmi, gamma, wide[1], wide[2], wide[3])
         if wide[4] == "optimal" and max(m2[0]) < min(max(recheck), 0) and m2[1] > 0:
             X, Y, verts, status, (recheck, recheck_xy) = wide[1], wide[2], wide[3], wide[4], m2
     except ModelError:
         pass
-    solve_s = time.perf_counter() - t0
+    return _LMISolution(gamma, X, Y, verts, status, recheck, recheck_xy, steps, time.perf_counter() - t0)
+
+
+def _vertex_controllers(problem: LPVProblem, sol: _LMISolution):
+    """The controller at each vertex (θ, StateSpace in SI, with the wash-out in front and
+    the trim applied), the scaled (A, Ak, Bk, Ck) of each vertex for the Lyapunov
+    certificate, and the factors M, N of M Nᵀ = I − X Y."""
+    sc_ = problem.scaled
+    X, Y, w0, y_ref, u_ref = sol.X, sol.Y, sc_.w0, sc_.y_ref, sc_.u_ref
+    r = math.sqrt(w0)
+    sens, acts, trim = list(problem.sensors), list(problem.actuators), problem.trim
     n = X.shape[0]
     # M Nᵀ = I − X Y split evenly (SVD): the closed-loop Lyapunov matrix stays well conditioned
     U_, S_, Vt_ = np.linalg.svd(np.eye(n) - X @ Y)
@@ -340,43 +454,78 @@ def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, sp
     controllers = []
     states = [f"lpv_{i + 1}" for i in range(n)]
     ny = len(sens)
-    if washout_hz is None:
-        wsel, nh = [], 0
+    wsel, nh, E = list(problem.washout_select), len(problem.washout_select), problem.E
     wash = [f"lpv_wash_{sens[i]}" for i in wsel]
     cert_vertices = []
-    for V, A, (Ah, Bh, Ch) in zip((hi, lo), As, verts):
-        Ak = Ni @ (Ah - Bh @ C2s @ X - Y @ B2s @ Ch - Y @ A @ X) @ MiT
+    for V, A, (Ah, Bh, Ch) in zip((problem.speed_hi, problem.speed_lo), sc_.As, sol.verts):
+        Ak = Ni @ (Ah - Bh @ sc_.C2s @ X - Y @ sc_.B2s @ Ch - Y @ A @ X) @ MiT
         Bk, Ck = Ni @ Bh, Ch @ MiT
         cert_vertices.append((A, Ak, Bk, Ck))
         # undo the scalings: time (w0), sensors (y_ref), actuators (u_ref); the controller's
         # own state coordinates need none
         Ak_si, Bk_si, Ck_si = w0 * Ak, r * Bk / y_ref[None, :], trim * r * u_ref[:, None] * Ck
-        if washout_hz is None:
+        if problem.washout_hz is None:
             K = ct.ss(Ak_si, Bk_si, Ck_si, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=states,
                       name="scheduled")
         else:                            # [x_h; x_k]: ẋ_h = −ω_w x_h + E y, y_hp = y − ω_w Eᵀ x_h
-            ww = 2 * math.pi * washout_hz
+            ww = 2 * math.pi * problem.washout_hz
             Aw = np.block([[-ww * np.eye(nh), np.zeros((nh, n))], [-ww * Bk_si @ E.T, Ak_si]])
             Bw = np.vstack([E, Bk_si])
             Cw = np.hstack([np.zeros((len(acts), nh)), Ck_si])
             K = ct.ss(Aw, Bw, Cw, np.zeros((len(acts), ny)), inputs=sens, outputs=acts, states=wash + states,
                       name="scheduled")
         controllers.append((1.0 / V, K))
-    lyap = _closed_loop_lyapunov(cert_vertices, X, Y, Mf, N, B2s, C2s, sc, n_plant, n_wd)
-    lyap["states"] = list(first_order(plants.assemble(params, carbody, truck, yaw_secondary), lo).state_names) + \
-        [f"scheduled_{x}" for x in wash + states]
+    return controllers, cert_vertices, Mf, N, wash + states
+
+
+def synthesize(problem: LPVProblem, name=None) -> Design:
+    """Solve ``problem`` (γ search on the vertex LMIs, controller reconstruction, the
+    synthesis's Lyapunov certificate) and return the :class:`Design` of :func:`scheduled`."""
+    sol = _gamma_search(problem)
+    controllers, cert_vertices, Mf, N, kstates = _vertex_controllers(problem, sol)
+    sc_ = problem.scaled
+    lo, hi, washout_hz, trim = problem.speed_lo, problem.speed_hi, problem.washout_hz, problem.trim
+    lyap = _closed_loop_lyapunov(cert_vertices, sol.X, sol.Y, Mf, N, sc_.B2s, sc_.C2s, sc_.sc,
+                                 problem.n_plant, problem.n_wd)
+    vehicle = plants.assemble(problem.params, problem.carbody, problem.truck, problem.yaw_secondary)
+    lyap["states"] = list(first_order(vehicle, lo).state_names) + [f"scheduled_{x}" for x in kstates]
     sched = ScheduledController(controllers, name="scheduled")
-    info = {"solver": f"cvxpy {solver}: polytopic LPV bounded-real LMIs (Apkarian–Gahinet), γ bisection",
-            "status": status, "solve_time_s": solve_s, "gamma": gamma, "bisection_steps": steps,
-            "time_scale_1_s": w0,
-            "lmi_recheck_vertex_max_eig_relative": recheck, "lmi_recheck_XY_min_eig_relative": recheck_xy,
+    info = {"solver": f"cvxpy {problem.solver}: polytopic LPV bounded-real LMIs (Apkarian–Gahinet), γ bisection",
+            "status": sol.status, "solve_time_s": sol.solve_s, "gamma": sol.gamma, "bisection_steps": sol.steps,
+            "time_scale_1_s": sc_.w0,
+            "lmi_recheck_vertex_max_eig_relative": sol.recheck, "lmi_recheck_XY_min_eig_relative": sol.recheck_xy,
             "cond_N": float(np.linalg.cond(N)), "speed_range_m_s": [lo, hi], "schedule": SCHEDULE_RULE,
-            "theta_vertices_s_per_m": [1.0 / hi, 1.0 / lo], "sensors": sens, "performance": znames,
+            "theta_vertices_s_per_m": [1.0 / hi, 1.0 / lo], "sensors": list(problem.sensors),
+            "performance": list(problem.performance),
             "design_model": "envelope rail input (all axles at once) at the geometric-mean speed; W_d filters"
                             + ("" if washout_hz is None else f"; sensors washed out at {washout_hz:g} Hz"),
             "washout_hz": washout_hz, "trim": trim,
-            "vehicle": {"carbody": carbody, "truck": truck, "yaw_secondary": yaw_secondary},
-            "weights": W.to_dict()}
+            "vehicle": {"carbody": problem.carbody, "truck": problem.truck, "yaw_secondary": problem.yaw_secondary},
+            "weights": problem.weights.to_dict()}
     if trim == 1.0:                      # the synthesis's closed-loop Lyapunov matrix holds
         info["lyapunov"] = lyap
     return Design(sched, "scheduled", None, info, name=name or f"scheduled LPV ({lo / 0.3048:.0f}–{hi / 0.3048:.0f} ft/s)")
+
+
+def scheduled(params, carbody="rpb", truck="rc", yaw_secondary="parallel", *, speed_range=("10 ft/s", "600 ft/s"),
+              sensors=None, noise=None, weights=None, roughness=None, washout_hz=0.05, solver="CLARABEL",
+              gamma_start=50.0, gamma_tol=0.1, trim=1.0, name=None) -> Design:
+    """Speed-scheduled LPV controller over ``speed_range`` (see module docstring); returns a
+    :class:`Design` whose ``.controller`` is a :class:`ScheduledController`
+    (``controller(speed)`` → ``control.StateSpace``; the vertex controllers in
+    ``controller.vertices``).  ``info`` records γ, the solver status and the numpy re-check
+    of every vertex LMI with the solved variables.
+
+    ``trim`` (0 < k ≤ 1): the implemented controller is the synthesised one with its output
+    scaled by k (C, D × k at both vertices, still affine in θ).  The γ bound and the
+    synthesis's Lyapunov matrix are for k = 1 only (``info['lyapunov']`` is then left out);
+    certify the trimmed controller with :func:`workbench.certify`.  The LPV optimum bounds
+    the worst case over the whole schedule and can be over-aggressive at the speeds that
+    matter; a trim trades that bound for margins and control power there.
+
+    Two named steps: :meth:`LPVProblem.build` (validation, vertex plants, wash-out, scaling)
+    and :func:`synthesize`."""
+    problem = LPVProblem.build(params, carbody, truck, yaw_secondary, speed_range=speed_range, sensors=sensors,
+                               noise=noise, weights=weights, roughness=roughness, washout_hz=washout_hz,
+                               solver=solver, gamma_start=gamma_start, gamma_tol=gamma_tol, trim=trim)
+    return synthesize(problem, name=name)
