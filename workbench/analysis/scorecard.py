@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -46,10 +46,95 @@ def damping_ratios(poles) -> np.ndarray:
     return np.where(mag > 1e-12, -lam.real / np.where(mag > 1e-12, mag, 1.0), 1.0)
 
 
+#: the spectral abscissa's key in :attr:`Scorecard.stability` (written to numbers.json)
+SPECTRAL_ABSCISSA_KEY = "max_real_part_per_s"
+
+
+@dataclass(frozen=True)
+class ScorecardRow(Mapping):
+    """Every metric of one design at one speed, each field named with its unit.
+
+    At an unstable speed only the speed, the stability verdict (``status``), the least
+    damped mode and the steady-curving numbers exist; the stationary metrics
+    (:data:`STABLE_ONLY`) are None and are not in :meth:`to_dict`.  ``curving_note``: why
+    there is no steady-curving number (None: there is one).  The ride fields of the row are
+    those of ``ride_location``, the carbody location with the largest ISO a_w; ``ride``
+    holds every location's.  ``rms_te_m``: per truck; ``rms_effort``: per actuator
+    {value, unit}; ``margins``: per fed actuator (:meth:`LoopMargins.to_dict`);
+    ``multiloop``: the multi-loop disk margin (None: not computed or no feedback).
+
+    Read as a mapping (``row["iso_awd_m_s2"]``, ``"rms_g" in row``) it is its
+    :meth:`to_dict`: kept for callers of the former dict rows; new code reads attributes."""
+
+    speed_m_s: float
+    speed_mph: float
+    speed_ft_s: float
+    stable: bool
+    least_damped: dict
+    status: str
+    margins: dict = field(default_factory=dict)
+    multiloop: dict | None = None
+    curving_yR_m2: dict | None = None
+    curving_ymaxR_m2: dict | None = None
+    curving_note: str | None = None
+    ride: dict | None = None
+    ride_location: str | None = None
+    asd_peak_hz: float | None = None
+    asd_peak_g2_per_hz: float | None = None
+    rms_g: float | None = None
+    iso_awd_m_s2: float | None = None
+    iso_comfort: str | None = None
+    sperling_wz: float | None = None
+    rms_te_m: dict | None = None
+    control_power_w: float | None = None
+    control_power_hp: float | None = None
+    rms_effort: dict | None = None
+    rms_effort_band_hz: list | None = None
+
+    def __post_init__(self):
+        missing = [k for k in STABLE_ONLY if (getattr(self, k) is None) == self.stable]
+        if missing:
+            raise ValueError(f"ScorecardRow at {self.speed_m_s:.4g} m/s: "
+                             + (f"a stable row needs {missing}" if self.stable
+                                else f"an unstable row has no {missing}"))
+
+    @classmethod
+    def from_dict(cls, d) -> "ScorecardRow":
+        """The row of a :meth:`to_dict` record (keys that are not fields, such as the
+        report's own ``table`` and ``rms_te_in``, are left out)."""
+        if isinstance(d, cls):
+            return d
+        return cls(**{k: d[k] for k in _FIELDS if k in d})
+
+    def _keys(self):
+        return [k for k in _FIELDS if not (k == "curving_note" and self.curving_note is None)
+                and not (k in STABLE_ONLY and not self.stable)]
+
+    def to_dict(self) -> dict:
+        """The row as a JSON-able dict (the form of ``numbers.json``)."""
+        return {k: getattr(self, k) for k in self._keys()}
+
+    def __getitem__(self, key):
+        if key not in self._keys():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __iter__(self):
+        return iter(self._keys())
+
+    def __len__(self):
+        return len(self._keys())
+
+
+_FIELDS = tuple(f.name for f in fields(ScorecardRow))
+#: the fields of a row that exist only at a stable speed (stationary metrics)
+STABLE_ONLY = _FIELDS[_FIELDS.index("ride"):]
+
+
 @dataclass(frozen=True)
 class Scorecard:
     """Every metric of one design (see module docstring).  ``stability``: closed-loop
-    stability over ``speed_range_m_s``; ``rows``: one dict per speed, keys carrying units."""
+    stability over ``speed_range_m_s``; ``rows``: one :class:`ScorecardRow` per speed."""
 
     name: str
     description: dict
@@ -59,19 +144,19 @@ class Scorecard:
 
     @property
     def speeds(self) -> np.ndarray:
-        return np.array([r["speed_m_s"] for r in self.rows])
+        return np.array([r.speed_m_s for r in self.rows])
 
-    def row(self, speed) -> dict:
+    def row(self, speed) -> ScorecardRow:
         v = speed_to_si(speed)
         for r in self.rows:
-            if abs(r["speed_m_s"] - v) <= 1e-9 * v:
+            if abs(r.speed_m_s - v) <= 1e-9 * v:
                 return r
         raise ModelError(f"speed {speed!r} is not one of the scorecard's {self.speeds.tolist()} m/s")
 
     def to_dict(self) -> dict:
         return {"name": self.name, "description": self.description,
                 "speed_range_m_s": list(self.speed_range_m_s), "stability": self.stability,
-                "rows": self.rows}
+                "rows": [r.to_dict() for r in self.rows]}
 
     def text(self) -> str:
         st = self.stability
@@ -85,25 +170,25 @@ class Scorecard:
                 f"{c['direction']} stability at {c['speed_m_s']:.2f} m/s ({c['speed_ft_s']:.1f} ft/s)"
                 for c in st["crossings"]) + ("" if st["stable_at_start"] else " (unstable at the low end)"))
         for r in self.rows:
-            out.append(f"  {r['speed_mph']:.0f} mph: {r['status']}")
-            if not r["stable"]:
+            out.append(f"  {r.speed_mph:.0f} mph: {r.status}")
+            if not r.stable:
                 continue
-            out.append(f"    ASD peak {r['asd_peak_hz']:.3f} Hz, {r['asd_peak_g2_per_hz']:.3e} g²/Hz; "
-                       f"ISO a_w {r['iso_awd_m_s2']:.4f} m/s²; Sperling W_z {r['sperling_wz']:.2f}; "
-                       f"RMS {r['rms_g']:.4f} g ({r['ride_location']})")
-            te = ", ".join(f"{k} {v / INCH:.4f} in" for k, v in r["rms_te_m"].items())
-            out.append(f"    RMS tracking error {te}; control power {r['control_power_hp']:.4f} hp "
-                       f"({r['control_power_w']:.1f} W)")
-            if r["rms_effort"]:
+            out.append(f"    ASD peak {r.asd_peak_hz:.3f} Hz, {r.asd_peak_g2_per_hz:.3e} g²/Hz; "
+                       f"ISO a_w {r.iso_awd_m_s2:.4f} m/s²; Sperling W_z {r.sperling_wz:.2f}; "
+                       f"RMS {r.rms_g:.4f} g ({r.ride_location})")
+            te = ", ".join(f"{k} {v / INCH:.4f} in" for k, v in r.rms_te_m.items())
+            out.append(f"    RMS tracking error {te}; control power {r.control_power_hp:.4f} hp "
+                       f"({r.control_power_w:.1f} W)")
+            if r.rms_effort:
                 out.append("    RMS effort " + ", ".join(f"{k} {v['value']:.4g} {v['unit']}"
-                                                        for k, v in r["rms_effort"].items()))
-            if r["curving_yR_m2"] is not None:
+                                                        for k, v in r.rms_effort.items()))
+            if r.curving_yR_m2 is not None:
                 out.append("    steady curving y_b·R " + ", ".join(f"truck {k or '1'} {v:.4g} m²"
-                                                                   for k, v in r["curving_yR_m2"].items()))
-            for m in r["margins"].values():
+                                                                   for k, v in r.curving_yR_m2.items()))
+            for m in r.margins.values():
                 out.append(f"    {_margin_text(m)}")
-            if r["multiloop"]:
-                out.append(f"    multi-loop disk margin α {r['multiloop']['disk_alpha']:.3f}")
+            if r.multiloop:
+                out.append(f"    multi-loop disk margin α {r.multiloop['disk_alpha']:.3f}")
         return "\n".join(out)
 
 
@@ -149,10 +234,10 @@ def stability_over_range(loop, speed_range, *, n_grid: int = 600, xtol: float = 
             "stable_at_start": cs.stable_at_start,
             "crossings": [c.to_dict() for c in cs.crossings], "grid_points": int(n_grid),
             "least_damping": float(zeta[k]), "least_damping_speed_m_s": float(V[k]),
-            "max_real_part_per_s": float(ev.real.max())}
+            SPECTRAL_ABSCISSA_KEY: float(ev.real.max())}
 
 
-def speed_row(model, V: float, *, margins: bool = True) -> dict:
+def speed_row(model, V: float, *, margins: bool = True) -> ScorecardRow:
     """Every per-speed metric of the closed model at speed ``V`` (m/s)."""
     r = {"speed_m_s": float(V), "speed_mph": float(V / MPH), "speed_ft_s": float(V / FT)}
     worst = modes(model, V)[0]
@@ -162,8 +247,6 @@ def speed_row(model, V: float, *, margins: bool = True) -> dict:
     r["least_damped"] = {"damping_ratio": worst.damping_ratio, "frequency_hz": worst.frequency_hz,
                          "label": worst.label}
     r["status"] = status[0]
-    r["margins"], r["multiloop"] = {}, None
-    r["curving_yR_m2"] = r["curving_ymaxR_m2"] = None
     try:
         cv = steady_curving(model, [V])
         r["curving_yR_m2"] = {s: float(cv.yR[s][0]) for s in cv.trucks}
@@ -171,7 +254,7 @@ def speed_row(model, V: float, *, margins: bool = True) -> dict:
     except ModelError as exc:
         r["curving_note"] = str(exc)
     if not stable:
-        return r
+        return ScorecardRow(**r)
     lmo = model.config["carbody"] == "lmo"
     locs = ["a_c"] if lmo else ["a_c1", "a_c", "a_c2"]
     asd = acceleration_psd(model, F_HZ, [V], location=locs[0])
@@ -186,8 +269,7 @@ def speed_row(model, V: float, *, margins: bool = True) -> dict:
     loc = max(ride, key=lambda k: ride[k]["iso_awd_m_s2"])
     r["ride"] = ride
     r["ride_location"] = loc
-    r.update({k: ride[loc][k] for k in ("asd_peak_hz", "asd_peak_g2_per_hz", "rms_g", "iso_awd_m_s2",
-                                        "iso_comfort", "sperling_wz")})
+    r.update(ride[loc])
     tes = ["te"] if lmo else ["te1", "te2"]
     r["rms_te_m"] = {t: float(rms_tracking_error(model, [V], output=t).rms_m[0]) for t in tes}
     cp = control_power(model, [V])
@@ -196,15 +278,21 @@ def speed_row(model, V: float, *, margins: bool = True) -> dict:
     r["rms_effort"] = {k: {"value": float(v[0]), "unit": eff.units[k]} for k, v in eff.rms.items()}
     r["rms_effort_band_hz"] = list(eff.band_hz)
     if margins:
-        for act in fed_actuators(model):
-            r["margins"][act] = loop_margins(model, V, act).to_dict()
-        if len(fed_actuators(model)) > 1:
-            r["multiloop"] = multiloop_disk_margin(model, V).to_dict()
-        elif r["margins"]:
-            only = next(iter(r["margins"].values()))
-            r["multiloop"] = {"actuators": [only["actuator"]], "speed_m_s": float(V),
-                              "disk_alpha": only["disk_alpha"], "closed_loop_stable": only["closed_loop_stable"]}
-    return r
+        r["margins"], r["multiloop"] = _margins(model, V)
+    return ScorecardRow(**r)
+
+
+def _margins(model, V):
+    """(loop margins per fed actuator, the multi-loop disk margin or None) at ``V``."""
+    fed = fed_actuators(model)
+    loops = {act: loop_margins(model, V, act).to_dict() for act in fed}
+    if len(fed) > 1:
+        return loops, multiloop_disk_margin(model, V).to_dict()
+    if loops:
+        only = next(iter(loops.values()))
+        return loops, {"actuators": [only["actuator"]], "speed_m_s": float(V),
+                       "disk_alpha": only["disk_alpha"], "closed_loop_stable": only["closed_loop_stable"]}
+    return loops, None
 
 
 def score(family, controller=None, *, speeds, speed_range=None, name=None, n_grid: int = 600,
