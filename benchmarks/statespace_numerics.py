@@ -18,9 +18,9 @@ from plants.statespace import reduced_order_for
 from plants.units import speed_to_si
 
 
-def lqr_agreement(plant, sys):
+def lqr_agreement(plant, real):
     """‖K_slycot − K_scipy‖ / ‖K_scipy‖ on the vehicle columns (Bryson weights)."""
-    nx = sys.vehicle_states
+    sys, nx = real.system, real.vehicle_states
     rate = np.array([n.split("_")[0] not in ("y", "phi") for n in plant.state_names])
     Q = np.zeros((sys.nstates,) * 2)
     Q[:nx, :nx] = np.diag(np.where(rate, 1e-1, 1e-2) ** -2.0)
@@ -32,12 +32,13 @@ def lqr_agreement(plant, sys):
 
 
 def health_row(plant):
-    sys = plant.to_statespace()
-    A, nx = sys.A, sys.vehicle_states
+    real = plant.realize()
+    sys = real.system
+    A, nx = sys.A, real.vehicle_states
     ev, V = np.linalg.eig(A)
     pole_err = max(np.min(np.abs(ev - lam)) / max(1.0, abs(lam)) for lam in plant.poles())
     norms = [np.linalg.norm(b, 2) for b in (A, A[:nx, :nx], A[:nx, nx:], A[nx:, nx:])]
-    return [sys.nstates, np.abs(A).max(), *norms, np.linalg.cond(V), pole_err, lqr_agreement(plant, sys)]
+    return [sys.nstates, np.abs(A).max(), *norms, np.linalg.cond(V), pole_err, lqr_agreement(plant, real)]
 
 
 def main():

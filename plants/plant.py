@@ -143,12 +143,23 @@ class Plant:
         See :func:`plants.statespace.to_statespace` for the construction (ẇ
         removed by a change of state variable, delays as cascaded Padé sections
         scaled to the vehicle block) and for ``reduced_order`` (balanced
-        truncation with its Hankel singular values and error bound).
+        truncation).  The facts of the construction (Padé orders, dropped outputs,
+        vehicle states, Padé scale, a truncation's Hankel singular values and error bound)
+        are in :meth:`realize`'s :class:`~plants.statespace.Realization`.
         """
-        from .statespace import to_statespace
-        return to_statespace(self, pade_order=pade_order, outputs=outputs, inputs=inputs,
-                             bandwidth_hz=bandwidth_hz, rail_input=rail_input,
-                             reduced_order=reduced_order)
+        return self.realize(pade_order=pade_order, outputs=outputs, inputs=inputs,
+                            bandwidth_hz=bandwidth_hz, rail_input=rail_input,
+                            reduced_order=reduced_order).system
+
+    def realize(self, pade_order=None, outputs=None, inputs=None, *,
+                bandwidth_hz: float = 30.0, rail_input: str = RAIL_INPUT, reduced_order=None):
+        """The :class:`~plants.statespace.Realization` of :meth:`to_statespace`: ``.system``
+        (the ``control.StateSpace``) with ``pade_orders``, ``dropped_outputs``,
+        ``vehicle_states``, ``pade_scale`` (and a truncation's ``hankel_singular_values``,
+        ``error_bound``, ``order``, ``full_order``, ``n_unstable``)."""
+        from .statespace import realize
+        return realize(self, pade_order=pade_order, outputs=outputs, inputs=inputs,
+                       bandwidth_hz=bandwidth_hz, rail_input=rail_input, reduced_order=reduced_order)
 
 
 def _as_list(x):

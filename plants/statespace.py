@@ -79,9 +79,58 @@ def chain_scale(A_vehicle, coupling) -> float:
     return 2.0 ** round(math.log2(np.linalg.norm(A_vehicle, 2) / nc))
 
 
+@dataclass(frozen=True, eq=False)
+class Realization:
+    """A plant's state space with the facts of its construction (:func:`realize`).
+
+    Kept beside the ``control.StateSpace``, not as attributes on it: any python-control
+    operation on ``system`` (``feedback``, ``series``, indexing, ``ss(...)``) returns a new
+    object without them, so readers take them from here.
+
+    Attributes
+    ----------
+    system : control.StateSpace
+        What :func:`to_statespace` returns.
+    pade_orders : tuple of int
+        Padé order of each delay block (one per gap between distinct axle offsets).
+    dropped_outputs : tuple of str
+        Default outputs left out because they respond directly to the rail velocity.
+    vehicle_states : int
+        Number of leading vehicle states (0 for a balanced truncation).
+    pade_scale : float
+        The power of two σ scaling the Padé states (:func:`chain_scale`).
+    hankel_singular_values, error_bound, order, full_order, n_unstable
+        Of the balanced truncation when ``reduced_order`` was given (else None; see
+        :func:`plants.numerics.reduction.balanced_truncation`).
+    """
+
+    system: ct.StateSpace
+    pade_orders: tuple
+    dropped_outputs: tuple
+    vehicle_states: int
+    pade_scale: float
+    hankel_singular_values: np.ndarray | None = None
+    error_bound: float | None = None
+    order: int | None = None
+    full_order: int | None = None
+    n_unstable: int | None = None
+
+
 def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
-                  bandwidth_hz: float = 30.0, rail_input: str = "y_rf", reduced_order=None):
-    """State space of ``plant`` as a ``control.StateSpace``.
+                  bandwidth_hz: float = 30.0, rail_input: str = "y_rf", reduced_order=None) -> ct.StateSpace:
+    """State space of ``plant`` as a ``control.StateSpace``: ``realize(...).system``.
+
+    The facts of the construction (Padé orders, dropped outputs, number of vehicle
+    states, Padé scale, and a truncation's Hankel singular values and error bound) are
+    in the :class:`Realization` that :func:`realize` returns, not on the StateSpace.
+    """
+    return realize(plant, pade_order=pade_order, outputs=outputs, inputs=inputs,
+                   bandwidth_hz=bandwidth_hz, rail_input=rail_input, reduced_order=reduced_order).system
+
+
+def realize(plant, pade_order=None, outputs=None, inputs=None, *,
+            bandwidth_hz: float = 30.0, rail_input: str = "y_rf", reduced_order=None) -> Realization:
+    """State space of ``plant`` with the facts of its construction (a :class:`Realization`).
 
     The equations of motion (Jeffcoat's, assembled from Eqs. 3.3.1–3.5.18) with the
     axle delays of Eqs. 3.6.1–3.6.2 (y_rb = y_rf·Δ[τ]) as Padé sections.
@@ -96,7 +145,7 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     outputs : list of str or Output, optional
         Default: every named output realisable from ``rail_input``; the ones left out
         (they respond directly to the rail velocity) are listed in the returned
-        system's ``dropped_outputs``.
+        realization's ``dropped_outputs``.
     inputs : list of str, optional
         Subset of ``['y_rf' (or 'v_rf'), 'F_bc…', 'T_bc…']``; default all.
     bandwidth_hz : float
@@ -108,23 +157,23 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         (:func:`plants.numerics.reduction.balanced_truncation`): poles with Re ≥
         −``plants.numerics.reduction.STABILITY_MARGIN`` (1e-6 rad/s; e.g. the ``v_rf``
         integrator) are kept exactly, the stable part is
-        truncated; the result carries ``hankel_singular_values``, ``error_bound``
+        truncated; the realization carries ``hankel_singular_values``, ``error_bound``
         (2·Σ discarded σ, an H∞ bound against this full system, in each output's
         unit per input unit), ``order`` and ``full_order``; ``vehicle_states`` is 0.
 
     Returns
     -------
-    control.StateSpace
-        States: the vehicle's (SI; ``_shift`` ones are x − B_ẇ w), then the Padé
-        states ``padeK_J`` (block K, scaled by the power of two ``sys.pade_scale``;
-        with ``v_rf`` the rail position ``y_rf`` first).  Attributes ``pade_orders``,
+    Realization
+        ``.system`` (control.StateSpace), states: the vehicle's (SI; ``_shift`` ones are
+        x − B_ẇ w), then the Padé states ``padeK_J`` (block K, scaled by the power of two
+        ``pade_scale``; with ``v_rf`` the rail position ``y_rf`` first); ``pade_orders``,
         ``dropped_outputs``, ``vehicle_states`` (number of leading vehicle states),
         ``pade_scale``.
 
     Notes
     -----
     A is block upper triangular [[A_vehicle, coupling], [0, A_chain]], so
-    ``numpy.linalg.eigvals(sys.A)`` returns the vehicle poles to ~1e-14
+    ``numpy.linalg.eigvals(system.A)`` returns the vehicle poles to ~1e-14
     (:meth:`plants.Plant.poles`), but **not** the Padé poles: a long all-pass
     cascade is intrinsically non-normal (``pade_delay(0.34, 56)`` alone, entries
     below 900, gives its poles from ``eigvals`` with tens of per cent error).
@@ -138,8 +187,34 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         raise ModelError(f"bandwidth_hz = {bandwidth_hz!r}: must be finite and > 0")
     m = plant.model
     fo = first_order(m, plant.speed)
-    Ar, Br, Cw, Dw, rnames, orders = rail_chain(m.axle_offsets, plant.speed, pade_order,
-                                                2 * math.pi * bandwidth_hz)
+    Ar, Br, Cw, Dw, Cwd, Dwd, rnames, orders, pade = _rail_subsystem(
+        m.axle_offsets, plant.speed, pade_order, bandwidth_hz, rail_input)
+    A, B_r, B_u, Cw, Cwd, sigma = _coupled_blocks(fo, Ar, Br, Cw, Dw, Cwd, pade)
+    C, D_r, D_u, names, dropped = _output_rows(plant, fo, outputs, rail_input, Cw, Dw, Cwd, Dwd,
+                                               A.shape[0], B_u.shape[1])
+    chosen, sel = _input_selection(inputs, [rail_input] + list(m.actuators))
+    B_all = np.hstack([B_r, B_u])
+    D_all = np.hstack([D_r, D_u])
+    shifted = np.any(fo.Bwd != 0, axis=1)
+    state_names = [n + "_shift" if shifted[k] else n for k, n in enumerate(fo.state_names)] + rnames
+    c = m.config
+    sys = ct.ss(A, B_all[:, sel], C, D_all[:, sel], inputs=chosen, outputs=names,
+                states=state_names,
+                name=f"{c['carbody']}_{c['truck']}_{c['yaw_secondary']}_{plant.speed * 1000:.0f}mm_per_s")
+    nx = fo.A.shape[0]
+    if reduced_order is None:
+        return Realization(sys, tuple(orders), tuple(dropped), nx, sigma)
+    red = balanced_truncation(sys, reduced_order)
+    return Realization(red, tuple(orders), tuple(dropped), 0, sigma, red.hankel_singular_values,
+                       red.error_bound, red.order, red.full_order, red.n_unstable)
+
+
+def _rail_subsystem(offsets, speed, pade_order, bandwidth_hz, rail_input):
+    """Step 2: the axle taps w = C_r x_r + D_r·input and their rates ẇ = Cwd x_r + Dwd·input
+    (+ D_r·d(input)/dt), driven by ``y_rf`` or, through the integrator state y_rf, by
+    ``v_rf``.  Returns (Ar, Br, Cw, Dw, Cwd, Dwd, state names, Padé orders, the slice of
+    the Padé states)."""
+    Ar, Br, Cw, Dw, rnames, orders = rail_chain(offsets, speed, pade_order, 2 * math.pi * bandwidth_hz)
     Cwd, Dwd = Cw @ Ar, Cw @ Br            # ẇ = Cwd x_r + Dwd y_rf + Dw ẏ_rf
     pade = slice(0, None)
     if rail_input == "v_rf":
@@ -152,6 +227,12 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         Br = np.vstack([np.ones((1, 1)), np.zeros((nr, 1))])
         rnames = ["y_rf"] + rnames
         pade = slice(1, None)
+    return Ar, Br, Cw, Dw, Cwd, Dwd, rnames, orders, pade
+
+
+def _coupled_blocks(fo, Ar, Br, Cw, Dw, Cwd, pade):
+    """Steps 3–4: ẇ removed by x̃ = x − B_ẇ w, the Padé states scaled by σ
+    (:func:`chain_scale`); returns (A, B_r, B_u, scaled Cw, scaled Cwd, σ)."""
     E = fo.A @ fo.Bwd + fo.Bw                   # dx̃/dt = A x̃ + E w + Bu u,  x̃ = x − Bwd w
     s = np.ones(Ar.shape[0])
     s[pade] = sigma = chain_scale(fo.A, E @ Cw[:, pade])
@@ -160,7 +241,13 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
     A = np.block([[fo.A, E @ Cw], [np.zeros((nr, nx)), Ar]])
     B_r = np.vstack([E @ Dw, Br])
     B_u = np.vstack([fo.Bu, np.zeros((nr, fo.Bu.shape[1]))])
+    return A, B_r, B_u, Cw, Cwd, sigma
 
+
+def _output_rows(plant, fo, outputs, rail_input, Cw, Dw, Cwd, Dwd, n_states, n_u):
+    """The output rows (C, D_r, D_u, names, dropped): x = x̃ + B_ẇ w; an output with a direct
+    dependence on ẇ is improper from ``y_rf`` (dropped from the default set, else an error)."""
+    m = plant.model
     all_outs = list(m.outputs) if outputs is None else (
         [outputs] if isinstance(outputs, str) else list(outputs))
     rows_C, rows_Dr, rows_Du, names, dropped = [], [], [], [], []
@@ -185,31 +272,19 @@ def to_statespace(plant, pade_order=None, outputs=None, inputs=None, *,
         rows_Dr.append(Dyw @ Dw + Dywd @ Dwd)
         rows_Du.append(Dyu)
         names.append(o.name)
-    C = np.array(rows_C).reshape(len(names), A.shape[0])
+    C = np.array(rows_C).reshape(len(names), n_states)
     D_r = np.array(rows_Dr).reshape(len(names), 1)
-    D_u = np.array(rows_Du).reshape(len(names), B_u.shape[1])
+    D_u = np.array(rows_Du).reshape(len(names), n_u)
+    return C, D_r, D_u, names, dropped
 
-    in_names = [rail_input] + list(m.actuators)
+
+def _input_selection(inputs, in_names):
+    """The inputs asked for (default all) and their columns among ``in_names``."""
     chosen = in_names if inputs is None else ([inputs] if isinstance(inputs, str) else list(inputs))
     for i in chosen:
         if i not in in_names:
             raise SignalError(f"unknown input {i!r}; expected some of {in_names}")
-    B_all = np.hstack([B_r, B_u])
-    D_all = np.hstack([D_r, D_u])
-    sel = [in_names.index(i) for i in chosen]
-    shifted = np.any(fo.Bwd != 0, axis=1)
-    state_names = [n + "_shift" if shifted[k] else n for k, n in enumerate(fo.state_names)] + rnames
-    c = m.config
-    sys = ct.ss(A, B_all[:, sel], C, D_all[:, sel], inputs=chosen, outputs=names,
-                states=state_names,
-                name=f"{c['carbody']}_{c['truck']}_{c['yaw_secondary']}_{plant.speed * 1000:.0f}mm_per_s")
-    if reduced_order is not None:
-        sys = balanced_truncation(sys, reduced_order)
-    sys.pade_orders = tuple(orders)
-    sys.dropped_outputs = tuple(dropped)
-    sys.vehicle_states = nx if reduced_order is None else 0
-    sys.pade_scale = sigma
-    return sys
+    return chosen, [in_names.index(i) for i in chosen]
 
 
 def _band_omega(band_hz, n_freq) -> np.ndarray:

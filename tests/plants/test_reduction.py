@@ -139,12 +139,15 @@ def test_marginal_poles_are_kept_exactly(baseline, riw_baseline, case):
 
 def test_reduced_statespace_interface(baseline):
     plant = plants.build(baseline, "rpb", speed=200 * MPH)
-    full = plant.to_statespace()
-    red = plant.to_statespace(reduced_order=40)
+    full_r = plant.realize()
+    red_r = plant.realize(reduced_order=40)
+    full, red = full_r.system, red_r.system
     assert red.input_labels == full.input_labels and red.output_labels == full.output_labels
     assert red.nstates == red.order == 40 and red.full_order == full.nstates
-    assert red.vehicle_states == 0 and red.pade_orders == full.pade_orders
-    assert red.dropped_outputs == full.dropped_outputs
+    assert red_r.vehicle_states == 0 and red_r.pade_orders == full_r.pade_orders
+    assert red_r.dropped_outputs == full_r.dropped_outputs
+    assert red_r.order == red.order and red_r.full_order == red.full_order
+    assert red_r.error_bound == red.error_bound and red_r.hankel_singular_values is red.hankel_singular_values
     assert red.state_labels[:2] == ["xu1", "xu2"] and red.state_labels[2] == "xb1"
     hsv = red.hankel_singular_values
     assert np.all(np.diff(hsv) <= 0) and red.error_bound == pytest.approx(2 * hsv[38:].sum())

@@ -95,7 +95,7 @@ def test_all_outputs_and_actuator_inputs_agree(example_vehicle, carbody, truck, 
     ev = np.linalg.eigvals(sys.A)
     for lam in plant.poles():
         assert np.min(np.abs(ev - lam)) < 1e-8 * max(1, abs(lam))
-    assert sys.nstates == len(plant.state_names) + sum(sys.pade_orders)
+    assert sys.nstates == len(plant.state_names) + sum(plant.realize().pade_orders)
 
 
 def test_truck_acceleration_needs_rail_velocity_input(baseline):
@@ -103,8 +103,8 @@ def test_truck_acceleration_needs_rail_velocity_input(baseline):
     with pytest.raises(ModelError, match="v_rf"):
         plant.to_statespace(outputs=["da_rel"])
     # the default output set leaves it out rather than failing
-    default = plant.to_statespace()
-    assert "da_rel" not in default.output_labels and "da_rel" in default.dropped_outputs
+    default = plant.realize()
+    assert "da_rel" not in default.system.output_labels and "da_rel" in default.dropped_outputs
     sys = plant.to_statespace(outputs=["da_rel", "a_c", "te"], rail_input="v_rf")
     exact = plant.frequency_response(W, outputs=["da_rel", "a_c", "te"])
     H = _ss_response(sys, W, ["da_rel", "a_c", "te"], ["v_rf"])

@@ -33,12 +33,12 @@ def systems():
     for carbody, truck in CONFIGS:
         for mph in SPEEDS_MPH:
             p = _plant(carbody, truck, mph)
-            out[carbody, truck, mph] = (p, p.to_statespace())
+            out[carbody, truck, mph] = (p, p.realize())
     return out
 
 
-def _lqr_weights(plant, sys):
-    nx = sys.vehicle_states
+def _lqr_weights(plant, real):
+    sys, nx = real.system, real.vehicle_states
     rate = np.array([not n.split("_")[0] in ("y", "phi") for n in plant.state_names])
     scale = np.where(rate, RATE_SCALE, POSITION_SCALE)
     Q = np.zeros((sys.nstates, sys.nstates))
@@ -63,10 +63,10 @@ def test_lqr_slycot_and_scipy_agree_on_actuator_inputs(systems, carbody, truck, 
     realisation, not the vehicle).  Measured: ≤ 3e-9 scaled; the unscaled realisation
     of the previous release gave 2e-7 … 3e-3 on 11 of these 12 configurations.
     """
-    plant, sys = systems[carbody, truck, mph]
-    nx = sys.vehicle_states
+    plant, real = systems[carbody, truck, mph]
+    sys, nx = real.system, real.vehicle_states
     act = [sys.input_labels.index(a) for a in plant.model.actuators]
-    Q, R = _lqr_weights(plant, sys)
+    Q, R = _lqr_weights(plant, real)
     K_sly, _, _ = ct.lqr(sys.A, sys.B[:, act], Q, R)
     K_sci, _, _ = ct.lqr(sys.A, sys.B[:, act], Q, R, method="scipy")
     norm = np.linalg.norm(K_sci[:, :nx])
@@ -83,8 +83,8 @@ def test_vehicle_poles_from_eigvals(systems, carbody, truck, mph):
     """eigvals(A) holds plant.poles() (the vehicle's companion form alone) within
     1e-9·max(1, |λ|); measured 2e-15 … 1e-12.  (Its Padé poles are not to be read
     from eigvals(A): see to_statespace's Notes.)"""
-    plant, sys = systems[carbody, truck, mph]
-    ev = np.linalg.eigvals(sys.A)
+    plant, real = systems[carbody, truck, mph]
+    ev = np.linalg.eigvals(real.system.A)
     for lam in plant.poles():
         assert np.min(np.abs(ev - lam)) < 1e-9 * max(1.0, abs(lam))
 
@@ -95,7 +95,8 @@ def test_full_system_matches_exact_delays(systems, carbody, truck, mph):
     """Every output and input of the scaled realisation against the exact-delay
     response over 0.1–30 Hz, relative to each channel's peak: < 1e-6 as before the
     scaling (measured 1e-12 … 4e-7, the Padé error of the default orders)."""
-    plant, sys = systems[carbody, truck, mph]
+    plant, real = systems[carbody, truck, mph]
+    sys = real.system
     w = 2 * np.pi * np.logspace(-1, np.log10(30), 300)
     outs, ins = list(sys.output_labels), list(sys.input_labels)
     exact = plant.frequency_response(w, outputs=outs, inputs=ins).data
@@ -113,14 +114,14 @@ def test_coupling_is_of_vehicle_block_size(carbody, mph, rail_input):
     of ‖A_vehicle‖₂ (σ a power of two).  Unscaled it reached 2e9 against 5e3 (RPB,
     50 mph).  With ``v_rf`` the rail-position state y_rf (m, unscaled) couples through
     (A B_ẇ + B_w)·D_r, the column that is B's y_rf column in the ``y_rf`` realisation."""
-    sys = _plant(carbody, "rc", mph).to_statespace(rail_input=rail_input)
-    nx = sys.vehicle_states
+    real = _plant(carbody, "rc", mph).realize(rail_input=rail_input)
+    sys, nx = real.system, real.vehicle_states
     first_pade = nx + (rail_input == "v_rf")
     assert sys.state_labels[first_pade].startswith("pade")
     Av, Avr = sys.A[:nx, :nx], sys.A[:nx, first_pade:]
     ratio = np.linalg.norm(Avr, 2) / np.linalg.norm(Av, 2)
     assert 2 ** -0.5 <= ratio <= 2 ** 0.5
-    assert np.log2(sys.pade_scale) == round(np.log2(sys.pade_scale))
+    assert np.log2(real.pade_scale) == round(np.log2(real.pade_scale))
     if rail_input == "y_rf":
         np.testing.assert_array_equal(sys.A[:nx, nx:], Avr)
 
