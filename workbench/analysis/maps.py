@@ -127,96 +127,144 @@ def stability_map(family, param, values, speeds, *, mode: str = "full", coarse: 
     param2, values2 : a second parameter (same forms as ``param``) and its values; the
         map is then at the one speed in ``speeds``.  Models are assembled along ``param``
         once per value of ``param2`` (exactly batched where affine).
+
+    One entry per map kind — :func:`speed_map` (param × speed) and :func:`plane_map`
+    (param × param2 at one speed) — each building its grid, then the shared solve
+    (:func:`_solve_map`: every point, or :class:`_BoundaryRefinement`).
     """
+    coarse, _, values = _map_args(mode, coarse, param, values)
+    if param2 is None and values2 is not None:
+        raise ModelError("stability_map: values2 given without param2 (the second parameter)")
+    if param2 is None:
+        return speed_map(family, param, values, speeds, mode=mode, coarse=coarse, progress=progress)
+    return plane_map(family, param, values, param2, values2, speeds, mode=mode, coarse=coarse,
+                     progress=progress)
+
+
+def _map_args(mode, coarse, param, values):
+    """The arguments both map kinds share, validated: (coarse, the parameter's name, values ascending)."""
     if mode not in ("full", "adaptive"):
         raise ModelError(f"mode={mode!r}: expected 'full' or 'adaptive'")
     coarse = guards.count(coarse, "coarse", minimum=1)
     name = getattr(param, "__name__", param)
-    values = guards.value_grid(values, f"values of {name!r}")
-    if param2 is None and values2 is not None:
-        raise ModelError("stability_map: values2 given without param2 (the second parameter)")
-    if param2 is None:
-        speeds = guards.speed_grid(speeds, "speeds", min_size=2)
-        guards.check_size(f"stability_map: {values.size:,} values × {speeds.size:,} speeds",
-                          values.size * speeds.size, "map_points")
-        stack = stack_models(family, param, values)
-        grid, model, vals, cols_n = _SpeedColumns(stack, speeds), stack.model, stack.values, len(speeds)
-        name2, vals2 = None, None
-    else:
-        speeds = guards.speeds(speeds)
-        if speeds.size != 1:
-            raise ModelError("a two-parameter map is at one speed: give speeds as a single value > 0 (m/s)")
-        from workbench.analysis.sweep import family_at
-        name2 = getattr(param2, "__name__", param2)
-        if values2 is None:
-            raise ModelError(f"stability_map: param2 = {name2!r} needs values2 (its grid, SI)")
-        vals2 = guards.value_grid(values2, f"values2 of {name2!r}", min_size=2)
-        guards.check_size(f"stability_map: {values.size:,} values × {vals2.size:,} values2",
-                          values.size * vals2.size, "map_points")
-        stacks = [stack_models(family_at(family, param2, v), param, values) for v in vals2]
-        grid, model, vals, cols_n = _ParamColumns(stacks, speeds[0]), stacks[0].model, stacks[0].values, len(vals2)
-    nv, ns = len(vals), cols_n
+    return coarse, name, guards.value_grid(values, f"values of {name!r}")
+
+
+def speed_map(family, param, values, speeds, *, mode: str = "full", coarse: int = 8,
+              progress=None) -> StabilityMap:
+    """Stability over ``param`` × speed (see :func:`stability_map`): one model stack along
+    ``param``, the damping C0 + C1/V formed per speed."""
+    coarse, name, values = _map_args(mode, coarse, param, values)
+    speeds = guards.speed_grid(speeds, "speeds", min_size=2)
+    guards.check_size(f"stability_map: {values.size:,} values × {speeds.size:,} speeds",
+                      values.size * speeds.size, "map_points")
+    stack = stack_models(family, param, values)
+    grid = _SpeedColumns(stack, speeds)
+    return _solve_map(stack.model, grid, name, stack.values, speeds, len(speeds), mode, coarse, progress)
+
+
+def plane_map(family, param, values, param2, values2, speed, *, mode: str = "full", coarse: int = 8,
+              progress=None) -> StabilityMap:
+    """Stability over ``param`` × ``param2`` at one ``speed`` (see :func:`stability_map`):
+    one model stack along ``param`` per value of ``param2``."""
+    coarse, name, values = _map_args(mode, coarse, param, values)
+    speeds = guards.speeds(speed)
+    if speeds.size != 1:
+        raise ModelError("a two-parameter map is at one speed: give speeds as a single value > 0 (m/s)")
+    from workbench.analysis.sweep import family_at
+    name2 = getattr(param2, "__name__", param2)
+    if values2 is None:
+        raise ModelError(f"stability_map: param2 = {name2!r} needs values2 (its grid, SI)")
+    vals2 = guards.value_grid(values2, f"values2 of {name2!r}", min_size=2)
+    guards.check_size(f"stability_map: {values.size:,} values × {vals2.size:,} values2",
+                      values.size * vals2.size, "map_points")
+    stacks = [stack_models(family_at(family, param2, v), param, values) for v in vals2]
+    grid = _ParamColumns(stacks, speeds[0])
+    return _solve_map(stacks[0].model, grid, name, stacks[0].values, speeds, len(vals2), mode, coarse,
+                      progress, name2, vals2)
+
+
+def _solve_map(model, grid, name, vals, speeds, ns, mode, coarse, progress, name2=None, vals2=None):
+    """The shared solve of either map kind: every grid point ('full') or the boundary
+    refinement ('adaptive')."""
+    nv = len(vals)
     if mode == "full":
         a = _abscissa_grid(model, grid, (nv, ns), Progress(nv, f"stability map {name}", progress))
         return StabilityMap(name, vals, speeds, a, a <= UNSTABLE_TOL, "full", nv * ns, name2, vals2)
+    ref = _BoundaryRefinement(model, grid, nv, ns)
+    ref.run(coarse, name, progress)
+    return StabilityMap(name, vals, speeds, ref.a, ref.stable, "adaptive", ref.count, name2, vals2)
 
-    a = np.full((nv, ns), np.nan)
-    stable = np.zeros((nv, ns), dtype=bool)
-    count = 0
 
-    def lattice(n, stride):
-        return np.unique(np.r_[np.arange(0, n, stride), n - 1])
+def _lattice(n, stride):
+    return np.unique(np.r_[np.arange(0, n, stride), n - 1])
 
-    def evaluate(rr, cc):
-        """Evaluate the grid points rr × cc (a lattice) not yet known."""
-        R, C = np.meshgrid(rr, cc, indexing="ij")
-        evaluate_points(R.ravel(), C.ravel())
 
-    def evaluate_points(R, C):
-        nonlocal count
+class _BoundaryRefinement:
+    """The adaptive map: a lattice of stride ``coarse`` (a power of two), then only the
+    cells whose corners disagree and their neighbours, halving the stride down to one
+    grid cell; uniform cells are painted with their corners' verdict.
+
+    ``a`` max Re λ (NaN where not evaluated), ``stable`` everywhere, ``count`` the
+    eigenvalue problems solved."""
+
+    def __init__(self, model, grid, nv, ns):
+        self.model, self.grid, self.nv, self.ns = model, grid, nv, ns
+        self.a = np.full((nv, ns), np.nan)
+        self.stable = np.zeros((nv, ns), dtype=bool)
+        self.count = 0
+
+    def evaluate_points(self, R, C):
+        """Evaluate the grid points (R[k], C[k]) not yet known (one batched call)."""
+        a = self.a
         todo = np.isnan(a[R, C])
         if todo.any():
             pts = np.unique(np.stack([R[todo], C[todo]], axis=1), axis=0)
-            a[pts[:, 0], pts[:, 1]] = _abscissa(model, grid, pts[:, 0], pts[:, 1])
-            count += len(pts)
+            a[pts[:, 0], pts[:, 1]] = _abscissa(self.model, self.grid, pts[:, 0], pts[:, 1])
+            self.count += len(pts)
 
-    def evaluate_cells(mask):
+    def evaluate_lattice(self, rr, cc):
+        """Evaluate the grid points rr × cc (a lattice) not yet known."""
+        R, C = np.meshgrid(rr, cc, indexing="ij")
+        self.evaluate_points(R.ravel(), C.ravel())
+
+    def evaluate_cells(self, mask, rows, cols):
         """Evaluate the four corners of every cell in ``mask`` (one batched call)."""
         i, j = np.nonzero(mask)
         R = np.concatenate([rows[i], rows[i], rows[i + 1], rows[i + 1]])
         C = np.concatenate([cols[j], cols[j + 1], cols[j], cols[j + 1]])
-        evaluate_points(R, C)
+        self.evaluate_points(R, C)
 
-    stride = 1 << max(0, int(np.floor(np.log2(max(1, int(coarse))))))
-    rows, cols = lattice(nv, stride), lattice(ns, stride)
-    evaluate(rows, cols)
-    candidate = np.ones((len(rows) - 1, len(cols) - 1), dtype=bool)
-    with Progress(int(np.log2(stride)) + 1, f"stability map {name} (adaptive)", progress) as bar:
-        while True:
-            S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
-            mixed = candidate & ((S[:-1, :-1] != S[1:, :-1]) | (S[:-1, :-1] != S[:-1, 1:])
-                                 | (S[:-1, :-1] != S[1:, 1:]))
-            # refine the mixed cells and their neighbours: a boundary that bulges into
-            # a cell next to a mixed one is caught even if that cell's corners agree
-            active = binary_dilation(mixed, np.ones((3, 3), dtype=bool)) if mixed.any() else mixed
-            missing = active & ~candidate
-            if missing.any():                              # evaluate the newly added cells' corners
-                evaluate_cells(missing)
+    def run(self, coarse, name, progress):
+        """Refine from stride ``coarse`` down to one grid cell (see the class docstring)."""
+        a, stable, nv, ns = self.a, self.stable, self.nv, self.ns
+        stride = 1 << max(0, int(np.floor(np.log2(max(1, int(coarse))))))
+        rows, cols = _lattice(nv, stride), _lattice(ns, stride)
+        self.evaluate_lattice(rows, cols)
+        candidate = np.ones((len(rows) - 1, len(cols) - 1), dtype=bool)
+        with Progress(int(np.log2(stride)) + 1, f"stability map {name} (adaptive)", progress) as bar:
+            while True:
                 S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
-            for i, j in zip(*np.nonzero(~active & candidate)):   # uniform cells: paint them
-                stable[rows[i]:rows[i + 1] + 1, cols[j]:cols[j + 1] + 1] = S[i, j]
-            bar.update()
-            if stride == 1 or not active.any():
-                break
-            stride //= 2
-            fr, fc = lattice(nv, stride), lattice(ns, stride)
-            pr = np.clip(np.searchsorted(rows, fr[:-1], side="right") - 1, 0, len(rows) - 2)
-            pc = np.clip(np.searchsorted(cols, fc[:-1], side="right") - 1, 0, len(cols) - 2)
-            candidate = active[np.ix_(pr, pc)]
-            rows, cols = fr, fc
-            evaluate_cells(candidate)
-    known = ~np.isnan(a)
-    stable[known] = a[known] <= UNSTABLE_TOL
-    return StabilityMap(name, vals, speeds, a, stable, "adaptive", count, name2, vals2)
-
-
+                mixed = candidate & ((S[:-1, :-1] != S[1:, :-1]) | (S[:-1, :-1] != S[:-1, 1:])
+                                     | (S[:-1, :-1] != S[1:, 1:]))
+                # refine the mixed cells and their neighbours: a boundary that bulges into
+                # a cell next to a mixed one is caught even if that cell's corners agree
+                active = binary_dilation(mixed, np.ones((3, 3), dtype=bool)) if mixed.any() else mixed
+                missing = active & ~candidate
+                if missing.any():                              # evaluate the newly added cells' corners
+                    self.evaluate_cells(missing, rows, cols)
+                    S = a[np.ix_(rows, cols)] <= UNSTABLE_TOL
+                for i, j in zip(*np.nonzero(~active & candidate)):   # uniform cells: paint them
+                    stable[rows[i]:rows[i + 1] + 1, cols[j]:cols[j + 1] + 1] = S[i, j]
+                bar.update()
+                if stride == 1 or not active.any():
+                    break
+                stride //= 2
+                fr, fc = _lattice(nv, stride), _lattice(ns, stride)
+                pr = np.clip(np.searchsorted(rows, fr[:-1], side="right") - 1, 0, len(rows) - 2)
+                pc = np.clip(np.searchsorted(cols, fc[:-1], side="right") - 1, 0, len(cols) - 2)
+                candidate = active[np.ix_(pr, pc)]
+                rows, cols = fr, fc
+                self.evaluate_cells(candidate, rows, cols)
+        known = ~np.isnan(a)
+        stable[known] = a[known] <= UNSTABLE_TOL
