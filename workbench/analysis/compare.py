@@ -5,20 +5,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from plants.units import INCH, MPH
+from plants.units import MPH
 
-#: metric → (what it is, unit, how to read it from a scorecard row, lower is better)
-METRICS = {
-    "iso_awd_m_s2": ("ISO 2631 a_w (worst location)", "m/s²", lambda r: r["iso_awd_m_s2"], True),
-    "asd_peak_g2_per_hz": ("ASD hunting peak (worst location)", "g²/Hz", lambda r: r["asd_peak_g2_per_hz"], True),
-    "rms_te_in": ("RMS tracking error (worst truck)", "in", lambda r: max(r["rms_te_m"].values()) / INCH, True),
-    "control_power_hp": ("|control power|", "hp", lambda r: abs(r["control_power_hp"]), True),
-    "curving_in_ft": ("steady-curving error (worst truck)", "in·ft",
-                      lambda r: None if not r.get("curving_yR_m2") else
-                      max(abs(v) for v in r["curving_yR_m2"].values()) / (INCH * 0.3048), True),
-    "multiloop_disk_alpha": ("multi-loop disk margin", "",
-                             lambda r: (r.get("multiloop") or {}).get("disk_alpha"), False),
-}
+from workbench.analysis.metrics import metrics
+
+#: the metrics ranked per speed and said in the sentence, in that order (names, units and
+#: which way is better: :data:`workbench.analysis.metrics.METRICS`)
+RANKED = metrics("iso_awd_m_s2", "asd_peak_g2_per_hz", "rms_te_in", "control_power_hp", "curving_in_ft",
+                 "multiloop_disk_alpha")
 
 
 #: A design whose worst-truck steady-curving error |y_b·R| exceeds this factor times the
@@ -38,8 +32,8 @@ UNUSABLE_CURVING_FACTOR = 2.0
 
 
 def worst_curving(row):
-    """Worst-truck steady-curving error |y_b·R| of a scorecard row (m²), or None."""
-    y = row.get("curving_yR_m2")
+    """Worst-truck steady-curving error |y_b·R| of a :class:`ScorecardRow` (m²), or None."""
+    y = row.curving_yR_m2
     return None if not y else max(abs(v) for v in y.values())
 
 
@@ -97,16 +91,16 @@ class Comparison:
             raise ValueError(f"sentence({i!r}): expected an index into the {len(self.speeds_m_s)} speeds "
                              f"{[round(v / MPH, 3) for v in self.speeds_m_s]} mph")
         parts = []
-        for key, (what, unit, _, lower) in METRICS.items():
-            got = self.best[i].get(key)
+        for m in RANKED:
+            got = self.best[i].get(m.key)
             if got is None:
                 continue
             value, who = got
-            word = "least" if key == "control_power_hp" else ("lowest" if lower else "largest")
-            what_ = what.lstrip("|").rstrip("|") if key == "control_power_hp" else what
+            word = "least" if m.by_size else ("lowest" if m.better == "lower" else "largest")
+            what_ = m.label.lstrip("|").rstrip("|") if m.by_size else m.label
             bad = self.unusable(i)
             who = [f"{n} [{unusable_note(bad[n])}]" if n in bad else n for n in who]
-            parts.append(f"{word} {what_}: {', '.join(who)} ({_num(value)}{' ' + unit if unit else ''})")
+            parts.append(f"{word} {what_}: {', '.join(who)} ({_num(value)}{' ' + m.shown_unit if m.shown_unit else ''})")
         head = f"At {self.speeds_m_s[i] / MPH:.3g} mph"
         if not parts:
             return f"{head}, no design is stable: {', '.join(self.unstable[i])}."
@@ -148,9 +142,9 @@ def compare(scorecards) -> Comparison:
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise ValueError(f"compare: two scorecards are named {dup[0]!r}; name them apart (score(..., name=...))")
-    speeds = [r["speed_m_s"] for r in cards[0].rows]
+    speeds = [r.speed_m_s for r in cards[0].rows]
     for c in cards[1:]:
-        if [r["speed_m_s"] for r in c.rows] != speeds:
+        if [r.speed_m_s for r in c.rows] != speeds:
             raise ValueError(f"compare: {c.name!r} was scored at other speeds than {cards[0].name!r}")
     passive = {}
     for c in cards:
@@ -160,16 +154,16 @@ def compare(scorecards) -> Comparison:
     best, unstable, factors = [], [], []
     for i in range(len(speeds)):
         factors.append({c.name: curving_factor(c.rows[i], ref[_vehicle(c)].rows[i])
-                        if _vehicle(c) in ref and c.rows[i]["stable"] else None for c in cards})
+                        if _vehicle(c) in ref and c.rows[i].stable else None for c in cards})
         rows = [(c.name, c.rows[i]) for c in cards]
-        unstable.append([n for n, r in rows if not r["stable"]])
+        unstable.append([n for n, r in rows if not r.stable])
         b = {}
-        for key, (_, _, get, lower) in METRICS.items():
-            vals = [(get(r), n) for n, r in rows if r["stable"]]
+        for m in RANKED:
+            vals = [(m.rank(m.read(r)), n) for n, r in rows if r.stable]
             vals = [(v, n) for v, n in vals if v is not None and math.isfinite(v)]
             if not vals:
                 continue
-            top = (min if lower else max)(v for v, _ in vals)
-            b[key] = (top, [n for v, n in vals if _num(v) == _num(top)])
+            top = m.best(v for v, _ in vals)
+            b[m.key] = (top, [n for v, n in vals if _num(v) == _num(top)])
         best.append(b)
     return Comparison([c.name for c in cards], speeds, best, unstable, factors)

@@ -65,6 +65,10 @@ class Metric:
         """The best of ``values`` (already :meth:`rank`-ed): the least or the largest."""
         return (min if self.better == LOWER else max)(values)
 
+    def meets(self, value, bound) -> bool:
+        """Whether ``value`` is at least as good as ``bound`` (no :meth:`rank`)."""
+        return value <= bound if self.better == LOWER else value >= bound
+
     def beats(self, a, b) -> bool:
         """Whether ``a`` is strictly better than ``b``."""
         a, b = self.rank(a), self.rank(b)

@@ -142,6 +142,9 @@ class Scorecard:
     stability: dict
     rows: list = field(default_factory=list)
 
+    def __post_init__(self):                # rows given as to_dict records (a report's numbers) are typed
+        object.__setattr__(self, "rows", [ScorecardRow.from_dict(r) for r in self.rows])
+
     @property
     def speeds(self) -> np.ndarray:
         return np.array([r.speed_m_s for r in self.rows])

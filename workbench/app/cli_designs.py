@@ -156,18 +156,22 @@ def cmd_compare(args):
         _emit(args, {"scorecards": results,
                      "bounds": [{"design": d.name, **d.synthesis.to_dict()} for d in bounds]}, "")
         return
+    from workbench.analysis.metrics import metric
+    from workbench.analysis.scorecard import ScorecardRow
+    said = [(metric(k), f) for k, f in (("iso_awd_m_s2", ".4f"), ("asd_peak_g2_per_hz", ".3e"), ("rms_te_in", ".4f"),
+                                        ("control_power_hp", ".4f"))]
+    multiloop = metric("multiloop_disk_alpha")
     lines = []
     for i, v in enumerate(study.speeds):
         lines.append(f"{v / MPH:.0f} mph ({v:.4g} m/s):")
         for r in results:
-            s = r["speeds"][i]
-            if not s["stable"]:
-                lines.append(f"  {r['name']}: {s['status']}")
+            s = ScorecardRow.from_dict(r["speeds"][i])
+            if not s.stable:
+                lines.append(f"  {r['name']}: {s.status}")
                 continue
-            ml = (s.get("multiloop") or {}).get("disk_alpha")
-            lines.append(f"  {r['name']}: ISO a_w {s['iso_awd_m_s2']:.4f} m/s², ASD peak "
-                         f"{s['asd_peak_g2_per_hz']:.3e} g²/Hz, RMS TE {s['rms_te_in']:.4f} in, power "
-                         f"{s['control_power_hp']:.4f} hp" + ("" if ml is None else f", multi-loop disk α {ml:.3f}"))
+            ml = multiloop.read(s)
+            lines.append(f"  {r['name']}: " + ", ".join(f"{m.short} {m.read(s):{f}} {m.unit}" for m, f in said)
+                         + ("" if ml is None else f", {multiloop.short} {ml:.3f}"))
     for ln in comparison_md(results, study):
         if ln.startswith("At "):
             lines.append(ln)

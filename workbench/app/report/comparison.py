@@ -9,20 +9,16 @@ import math
 from plants.units import INCH, MPH
 
 from workbench.analysis.compare import UNUSABLE_CURVING_FACTOR, unusable_note
+from workbench.analysis.metrics import metrics
+from workbench.analysis.scorecard import ScorecardRow
 from workbench.app.report.markdown import fmt, table
 
-#: (header, row key, unit in the sentence) — lower is better
-LOWER = [("ASD peak [g²/Hz]", "asd_peak_g2_per_hz", "g²/Hz"), ("RMS [g]", "rms_g", "g"),
-         ("ISO a_w [m/s²]", "iso_awd_m_s2", "m/s²"), ("Sperling W_z", "sperling_wz", ""),
-         ("RMS TE [in]", "rms_te_in", "in"), ("power [hp] (best: least in size)", "control_power_hp", "hp")]
-#: (header, function of a row → value or None, unit) — higher is better
-HIGHER = [("min GM upper [dB]", lambda r: _min_over(r, lambda m: _db(m["gain_margin_upper"])), "dB"),
-          ("min GM lower [dB below]", lambda r: _min_over(r, lambda m: math.inf if m["gain_margin_lower"] is None
-                                                           else -_db(m["gain_margin_lower"])), "dB"),
-          ("min |PM| [deg]", lambda r: _min_over(r, lambda m: None if m["phase_margin_deg"] is None
-                                                  else abs(m["phase_margin_deg"])), "deg"),
-          ("min loop disk α", lambda r: _min_over(r, lambda m: m["disk_alpha"]), ""),
-          ("multi-loop disk α", lambda r: (r.get("multiloop") or {}).get("disk_alpha"), "")]
+#: the columns of the metrics table, in order (headers and which way is better:
+#: :data:`workbench.analysis.metrics.METRICS`)
+METRIC_COLUMNS = metrics("asd_peak_g2_per_hz", "rms_g", "iso_awd_m_s2", "sperling_wz", "rms_te_in",
+                         "control_power_hp", "curving_in_ft")
+#: the columns of the margins summary table, in order
+MARGIN_COLUMNS = metrics("gm_upper_db", "gm_lower_db", "pm_abs_deg", "loop_disk_alpha", "multiloop_disk_alpha")
 
 
 #: said under every margins summary table
@@ -35,22 +31,6 @@ MARGINS_NOTE = ("Each column: the worst loop over the actuators (each loop broke
 
 def _txt(v):
     return "inf" if v is not None and math.isinf(v) else fmt(v, 3)
-
-
-def _db(g):
-    """Gain margin in dB (no crossing on that side: +inf, i.e. unlimited)."""
-    return math.inf if g is None else 20 * math.log10(g)
-
-
-def _min_over(row, f):
-    vals = [f(m) for m in row["margins"].values() if m["closed_loop_stable"]]
-    vals = [v for v in vals if v is not None]
-    return min(vals) if vals else None
-
-
-def _curving(row):
-    y = row.get("curving_yR_m2")
-    return None if not y else max(abs(v) for v in y.values()) / (INCH * 0.3048)
 
 
 def _first_loss(r):
@@ -112,42 +92,39 @@ def _speed_tables(results, i, unusable=None) -> list:
     ``unusable``: {name: curving factor} of the designs unusable in curves there."""
     unusable = unusable or {}
     md = []
-    rows_i = [r["speeds"][i] for r in results]
-    best = {key: _bold([s.get(key) if s["stable"] else None for s in rows_i], min) for _, key, _ in LOWER}
-    # power: the least work either way (a design that absorbs power is not free)
-    best["control_power_hp"] = _bold([abs(s["control_power_hp"]) if s["stable"] else None for s in rows_i], min)
-    best_curv = _bold([_curving(s) if s["stable"] else None for s in rows_i], min)
+    rows_i = [ScorecardRow.from_dict(r["speeds"][i]) for r in results]
+    # power is ranked by its size: the least work either way (a design that absorbs power is not free)
+    values = {m.key: [m.read(s) if s.stable else None for s in rows_i] for m in METRIC_COLUMNS}
+    best = {m.key: _bold([m.rank(v) for v in values[m.key]], m.best) for m in METRIC_COLUMNS}
     rows = []
-    for r, s in zip(results, rows_i):
+    for j, (r, s) in enumerate(zip(results, rows_i)):
         first = _first_loss(r)
         vc = ("none" if not first else
               f"unstable from {fmt(first)} (the low end)" if not r["critical"]["stable_at_start"] else fmt(first))
-        row = [_named(r, unusable), "yes" if s["stable"] else "**no**", vc]
-        for _, key, _ in LOWER:
-            if not s["stable"]:
+        row = [_named(r, unusable), "yes" if s.stable else "**no**", vc]
+        for m in METRIC_COLUMNS:
+            val = values[m.key][j]
+            if val is None:
                 row.append("—")
                 continue
-            txt = fmt(s[key])
-            val = abs(s[key]) if key == "control_power_hp" else s[key]
-            row.append(f"**{txt}**" if best[key] is not None and fmt(val) == fmt(best[key]) else txt)
-        c = _curving(s) if s["stable"] else None
-        row.append("—" if c is None else (f"**{fmt(c)}**" if fmt(c) == fmt(best_curv) else fmt(c)))
+            txt = fmt(val)
+            row.append(f"**{txt}**" if best[m.key] is not None and fmt(m.rank(val)) == fmt(best[m.key]) else txt)
         rows.append(row)
-    md.append(table(["design", "stable", "V_c [m/s]"] + [h for h, _, _ in LOWER] + ["curving y_b·R, worst truck [in·ft]"], rows))
+    md.append(table(["design", "stable", "V_c [m/s]"] + [m.header for m in METRIC_COLUMNS], rows))
     md.append("")
-    fed = [(r, s) for r, s in zip(results, rows_i) if s["stable"] and s["margins"]]
+    fed = [(r, s) for r, s in zip(results, rows_i) if s.stable and s.margins]
     if fed:
-        best_h = {h: _bold([f(s) for _, s in fed], max, allow_inf=True) for h, f, _ in HIGHER}
+        best_h = {m.key: _bold([m.read(s) for _, s in fed], m.best, allow_inf=True) for m in MARGIN_COLUMNS}
         mrows = []
         for r, s in fed:
             row = [_named(r, unusable)]
-            for h, f, _ in HIGHER:
-                val = f(s)
+            for m in MARGIN_COLUMNS:
+                val = m.read(s)
                 txt = "inf" if val is not None and math.isinf(val) else fmt(val, 3)
-                row.append(f"**{txt}**" if val is not None and best_h[h] is not None and txt == _txt(best_h[h])
-                           else txt)
+                row.append(f"**{txt}**" if val is not None and best_h[m.key] is not None
+                           and txt == _txt(best_h[m.key]) else txt)
             mrows.append(row)
-        md.append(table(["design (feedback)"] + [h for h, _, _ in HIGHER], mrows))
+        md.append(table(["design (feedback)"] + [m.header for m in MARGIN_COLUMNS], mrows))
         md += ["", MARGINS_NOTE, ""]
     return md
 

@@ -25,6 +25,7 @@ from workbench.app.progress import Progress
 from workbench.analysis.ride import acceleration_psd
 from workbench.analysis.rootlocus import root_locus
 from workbench.closedloop import closed_loop
+from workbench.analysis.metrics import metric
 from workbench.analysis.scorecard import damping_ratios, score
 from workbench.analysis.stability import UNSTABLE_TOL, spectral_abscissa
 from workbench.analysis.tracking import rms_tracking_error
@@ -40,6 +41,8 @@ LOOP_W = np.logspace(-1, 3, 4000)
 #: report keys of the per-speed table location: rear carbody end on the RPB (where the
 #: thesis's hunting is larger), the centre on the LMO
 TABLE_KEYS = ("asd_peak_hz", "asd_peak_g2_per_hz", "rms_g", "iso_awd_m_s2", "iso_comfort", "sperling_wz")
+#: the report's ``rms_te_in`` of a row: the worst truck's RMS tracking error in inches
+RMS_TE_IN = metric("rms_te_in")
 
 
 def analyze(design, study):
@@ -57,10 +60,10 @@ def analyze(design, study):
            "stability": st}
     rows = []
     for r in sc.rows:
-        row = dict(r)
-        if r["stable"]:
-            row["table"] = {k: r["ride"][loc][k] for k in TABLE_KEYS}     # the per-design ride table
-            row["rms_te_in"] = max(r["rms_te_m"].values()) / INCH
+        row = r.to_dict()
+        if r.stable:
+            row["table"] = {k: r.ride[loc][k] for k in TABLE_KEYS}     # the per-design ride table
+            row["rms_te_in"] = RMS_TE_IN.read(r)
         rows.append(row)
     res["speeds"] = rows
     res["stable"] = [r["stable"] for r in rows]
@@ -73,7 +76,7 @@ def analyze(design, study):
     if loop.scheduled:               # one closed loop per speed: tables and loops, no single-model figures
         objs = {"model": model, "asd": None, "curving": None, "tracking": None, "scheduled": loop.controller}
         objs["loops"] = {(a, v): broken_loop(loop.model(v), v, a)[0] for a in fed
-                         for v in V if sc.row(v)["stable"]}
+                         for v in V if sc.row(v).stable}
         return res, objs
     asd = acceleration_psd(model, F_HZ, V, location=loc)
     objs = {"model": model, "asd": asd, "scheduled": None}
@@ -83,7 +86,7 @@ def analyze(design, study):
     te_out = "te" if "te" in model.outputs else "te2"
     objs["tracking"], res["tracking_figure_omits_m_s"] = _tracking_curve(model, Vt, te_out)
     objs["loops"] = {(a, v): broken_loop(model, v, a)[0] for a in fed for v in V
-                     if sc.row(v)["stable"]}
+                     if sc.row(v).stable}
     return res, objs
 
 

@@ -13,10 +13,17 @@ import math
 
 import numpy as np
 
-from plants.units import FT, INCH, MPH
+from plants.units import FT, MPH
 
 from workbench.analysis.compare import curving_factor, unusable_note
+from workbench.analysis.metrics import metric
+from workbench.analysis.scorecard import SPECTRAL_ABSCISSA_KEY, ScorecardRow
 from workbench.app.report.markdown import fmt, table
+
+#: the metrics checked against a bound or against the thesis designs (names, units and which
+#: way is better: :data:`workbench.analysis.metrics.METRICS`)
+TE, ASD, POWER, MULTILOOP = (metric(k) for k in ("rms_te_in", "asd_peak_g2_per_hz", "control_power_hp",
+                                                 "multiloop_disk_alpha"))
 
 THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
 WHOLE_RANGE = ("fixed", "scheduled")
@@ -86,45 +93,47 @@ def targets_md(results, study, cert_items=None) -> list:
         st = r["stability"]
         lo, hi = r["critical"]["speed_range_m_s"]
         add(f"stable on a dense grid {fmt(lo / FT)}–{fmt(hi / FT)} ft/s", st["stable_over_range"],
-            f"{st['grid_points']} points; max Re λ {fmt(st['max_real_part_per_s'])} 1/s")
+            f"{st['grid_points']} points; max Re λ {fmt(st[SPECTRAL_ABSCISSA_KEY])} 1/s")
         zmin, zat = _least_damping(d, 20 * FT, 600 * FT)
         add("least damping ≥ 0.05 over 20–600 ft/s (600-point grid)", zmin >= 0.05,
             f"ζ = {fmt(zmin)} at {fmt(zat / FT)} ft/s" + ("" if zmin >= 0.05 else f" (short by {fmt(0.05 - zmin)})"))
         for i, v in enumerate(study.speeds):
-            s = r["speeds"][i]
+            s = ScorecardRow.from_dict(r["speeds"][i])
             mph = f"{fmt(v / MPH, 3)} mph"
-            if not s["stable"]:
-                add(f"{mph}: stable", False, s["status"])
+            if not s.stable:
+                add(f"{mph}: stable", False, s.status)
                 continue
-            gu = min(_db(m["gain_margin_upper"]) for m in s["margins"].values())
+            gu = min(_db(m["gain_margin_upper"]) for m in s.margins.values())
             gl = min(-_db(m["gain_margin_lower"]) if m["gain_margin_lower"] is not None else math.inf
-                     for m in s["margins"].values())
+                     for m in s.margins.values())
             pm = min(abs(m["phase_margin_deg"]) if m["phase_margin_deg"] is not None else math.inf
-                     for m in s["margins"].values())
+                     for m in s.margins.values())
             add(f"{mph}: GM ≥ 6 dB both sides, |PM| ≥ 45° at each actuator", gu >= 6 and gl >= 6 and pm >= 45,
                 f"worst GM +{_fmt_inf(gu)} / −{_fmt_inf(gl)} dB, worst |PM| {_fmt_inf(pm)}°")
-            ml = (s.get("multiloop") or {}).get("disk_alpha")
-            add(f"{mph}: multi-loop disk margin ≥ 0.5", ml is not None and ml >= 0.5, f"α = {fmt(ml, 3)}")
-            add(f"{mph}: control power ≤ 1 hp", s["control_power_hp"] <= 1.0, f"{fmt(s['control_power_hp'])} hp")
-            if passive is not None and s.get("curving_yR_m2") and passive["speeds"][i].get("curving_yR_m2"):
-                mine = s["curving_yR_m2"]
-                ref = passive["speeds"][i]["curving_yR_m2"]
+            ml = MULTILOOP.read(s)
+            add(f"{mph}: multi-loop disk margin ≥ 0.5", ml is not None and MULTILOOP.meets(ml, 0.5),
+                f"α = {fmt(ml, 3)}")
+            # the signed power: a law that absorbs power meets the bound (the ranking takes |P|)
+            add(f"{mph}: control power ≤ 1 hp", POWER.read(s) <= 1.0, f"{fmt(POWER.read(s))} {POWER.unit}")
+            ps_passive = None if passive is None else ScorecardRow.from_dict(passive["speeds"][i])
+            if ps_passive is not None and s.curving_yR_m2 and ps_passive.curving_yR_m2:
+                mine, ref = s.curving_yR_m2, ps_passive.curving_yR_m2
                 worst = max(abs(mine[k]) / abs(ref[k]) for k in mine)
-                bad = unusable_note(curving_factor(s, passive["speeds"][i]))
+                bad = unusable_note(curving_factor(s, ps_passive))
                 if bad:
                     unusable.append(f"{mph} ({bad})")
                 add(f"{mph}: steady curving ≤ passive", worst <= 1 + 1e-9,
                     f"worst truck |y_b·R| = {fmt(worst, 6)} × passive" + (f"; **{bad}**" if bad else ""))
-            te = max(s["rms_te_m"].values()) / INCH
+            te, asd = TE.read(s), ASD.read(s)
             for p in peers:
-                ps = by_name[p.name]["speeds"][i]
-                if not ps["stable"]:
+                ps = ScorecardRow.from_dict(by_name[p.name]["speeds"][i])
+                if not ps.stable:
                     continue
-                pte = max(ps["rms_te_m"].values()) / INCH
-                add(f"{mph}: RMS TE below {p.name}", te < pte, f"{fmt(te)} in vs {fmt(pte)} in ({fmt(te / pte, 3)}×)")
-                add(f"{mph}: ASD hunting peak below {p.name}", s["asd_peak_g2_per_hz"] < ps["asd_peak_g2_per_hz"],
-                    f"{fmt(s['asd_peak_g2_per_hz'])} vs {fmt(ps['asd_peak_g2_per_hz'])} g²/Hz "
-                    f"({fmt(s['asd_peak_g2_per_hz'] / ps['asd_peak_g2_per_hz'], 3)}×)")
+                pte, pasd = TE.read(ps), ASD.read(ps)
+                add(f"{mph}: RMS TE below {p.name}", TE.beats(te, pte),
+                    f"{fmt(te)} {TE.unit} vs {fmt(pte)} {TE.unit} ({fmt(te / pte, 3)}×)")
+                add(f"{mph}: ASD hunting peak below {p.name}", ASD.beats(asd, pasd),
+                    f"{fmt(asd)} vs {fmt(pasd)} {ASD.unit} ({fmt(asd / pasd, 3)}×)")
         met = sum(1 for x in rows if x[1] == "met")
         md += [f"### Targets: {d.name}", "",
                f"{met} of {len(rows)} targets met. Where one is not, the row says by how much."
