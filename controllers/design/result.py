@@ -6,6 +6,16 @@ from dataclasses import dataclass, field
 import control as ct
 
 
+#: What :meth:`Design.facts` says of a synthesis, per method: 'design_model' its H2 cost and
+#: ‖T_zw‖∞ re-computed on the design model, 'gamma' the H∞ γ of the solver against the
+#: re-computed norm, 'spec' the loop-shaping margin spec, 'targets' the tuning targets of a
+#: fixed whole-range law, 'lpv' the LPV γ and the numpy re-check of its vertex LMIs.  Every
+#: synthesis also says its solver, design speed, order reduction and note.
+FACTS = {"lqr": ("design_model",), "lqg": ("design_model",), "h2": ("design_model",),
+         "hinf": ("design_model", "gamma"), "loop_shaping": ("spec",), "fixed": ("targets",),
+         "scheduled": ("lpv",)}
+
+
 @dataclass(frozen=True, eq=False)
 class Design:
     """The result of a design routine.
@@ -44,23 +54,31 @@ class Design:
         return None if self.problem is None else self.problem.speed
 
     def facts(self) -> list:
-        """The design's re-checked facts as short phrases (for a report or a terminal)."""
+        """The design's re-checked facts as short phrases (for a report or a terminal): what
+        is said follows the design's ``method`` (:data:`FACTS`); a law loaded from a file
+        (no design problem) says only its solver line and note."""
         i, out = self.info, []
         g = lambda x, sig=6: "—" if x is None else f"{x:.{sig}g}"
         out.append(f"solver {i.get('solver', '—')} ({i.get('status', '—')})")
         if self.speed_m_s:
             out.append(f"design speed {self.speed_m_s / 0.44704:.0f} mph ({self.speed_m_s:.4g} m/s)")
-        red = i.get("reduction")
+        from ..scheduled import ScheduledController
+        # a synthesis has its design problem (an LPV one: its vertex controllers); a law read
+        # from a file has neither, whatever method its file names
+        synthesised = self.problem is not None or (self.method == "scheduled"
+                                                   and isinstance(self.controller, ScheduledController))
+        says = FACTS.get(self.method, ()) if synthesised else ()
+        red = i.get("reduction") if synthesised else None          # any synthesis may be reduced
         this = f"this {self.controller.nstates}-state controller's" if red else "this controller's"
-        if "h2_norm" in i and i["h2_norm"]:
+        if "design_model" in says and i.get("h2_norm"):            # none when the design model is unstable
             h = i["h2_norm"]
             out.append(f"{this} H2 cost on the design model {g(h['lyapunov'])} (Lyapunov) / "
                        f"{g(h['frequency_integration'])} (frequency integration)")
-        if i.get("hinf_norm"):
+        if "design_model" in says and i.get("hinf_norm"):
             h = i["hinf_norm"]
             out.append(f"{this} ‖T_zw‖∞ on the design model {g(h['slicot_ab13dd'])} (AB13DD) / "
                        f"{g(h.get('frequency_sweep'))} (sweep)")
-        if "gamma_recomputed" in i:
+        if "gamma" in says:
             r = i["gamma_recomputed"]
             full = f"the full-order ({red['full_order']}-state) synthesis" if red else "the synthesis"
             out.append(f"{full}: γ = {g(i['gamma_solver'], 5)} (solver), ‖T_zw‖∞ = {g(r['slicot_ab13dd'])} "
@@ -72,12 +90,12 @@ class Design:
             out.append(f"reduced {r['full_order']} → {r['order']} states (H2 {g(r['h2_full'])} → "
                        f"{g(r['h2_reduced'])}{inf}; {r.get('criteria', 'H2 cost within tolerance')} "
                        f"{r['tolerance']:g})")
-        if "spec_met" in i:
+        if "spec" in says:
             out.append(f"{i['spec']}: {'met' if i['spec_met'] else 'NOT met'} (slack {g(i['spec_slack'], 3)} dB/deg)")
-        if "targets" in i and isinstance(i["targets"], dict):
+        if "targets" in says:
             missed = [k for k, t in i["targets"].items() if not t["met"]]
             out.append("tuning targets all met" if not missed else "tuning targets NOT met: " + ", ".join(missed))
-        if "gamma" in i and "lmi_recheck_vertex_max_eig_relative" in i:
+        if "lpv" in says:
             out.append(f"LPV γ = {g(i['gamma'], 4)}; vertex LMIs re-checked in numpy (largest eigenvalue "
                        f"{g(max(i['lmi_recheck_vertex_max_eig_relative']), 3)}, relative)")
             if i.get("trim", 1.0) != 1.0:
