@@ -18,7 +18,7 @@ Prints, in one run and against baselines measured in the same run:
      no SDP) against the SDP forms (common, then affine P; CLARABEL) and against the dense
      eigenvalue grid of the same scheduled closed loop at N_GRID speeds.
 Each time is the best of 3 runs (benchmarks/timing.py); the Monte Carlo runs once.
-`python benchmarks/certify.py e` runs section (e) alone.
+`python benchmarks/certify_bench.py e` runs section (e) alone.
 """
 import platform
 import time
@@ -133,7 +133,7 @@ def scheduled_rpb(p):
 
 if __name__ == "__main__":
     import sys
-    if sys.argv[1:] == ["e"]:            # only section (e): python benchmarks/certify.py e
+    if sys.argv[1:] == ["e"]:            # only section (e): python benchmarks/certify_bench.py e
         scheduled_rpb(plants.thesis_baseline())
     else:
         main()
