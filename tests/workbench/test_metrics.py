@@ -150,11 +150,16 @@ def test_unstable_row_has_no_stationary_numbers_and_reads_as_a_mapping():
 
 @pytest.fixture(scope="module")
 def three_lmo_cards():
-    """LMO at 100 mph: passive, ε = (1, 0, 0) and ε = (1, 1, 1) (two with feedback)."""
+    """LMO at 100 mph: passive, ε = (1, 0, 0), ε = (1, 1, 1) and the whole-range fixed law
+    (three with feedback; the fixed law absorbs power, so the least in size is not the least)."""
     b = plants.thesis_baseline()
     fam = dict(params=b, carbody="lmo")
-    return [score(fam | extra, speeds=["100 mph"], speed_range=(20, 150), n_grid=50, name=name)
-            for name, extra in (("passive", {}), ("eps100", {"eps": (1, 0, 0)}), ("eps111", {"eps": (1, 1, 1)}))]
+    cards = [score(fam | extra, speeds=["100 mph"], speed_range=(20, 150), n_grid=50, name=name)
+             for name, extra in (("passive", {}), ("eps100", {"eps": (1, 0, 0)}), ("eps111", {"eps": (1, 1, 1)}))]
+    K = load_controller(CONTROLLERS / "whole-range-fixed-lmo.mat")
+    cards.append(score(fam, K, speeds=["100 mph"], speed_range=(20, 150), n_grid=50, name="fixed"))
+    assert cards[-1].rows[0].control_power_hp < 0
+    return cards
 
 
 def test_every_metric_names_a_row_field_and_has_a_unit(three_lmo_cards):
@@ -199,7 +204,7 @@ def test_compare_ranks_lower_and_higher_the_metrics_way(three_lmo_cards):
     assert best["rms_te_in"][1] == [min(te, key=te.get)]
     alpha = {n: r.multiloop["disk_alpha"] for n, r in rows.items() if r.multiloop}
     assert best["multiloop_disk_alpha"] == (max(alpha.values()), [max(alpha, key=alpha.get)])
-    assert len(set(iso.values())) == 3 and len(alpha) == 2     # a ranking that could go either way
+    assert len(set(iso.values())) == 4 and len(alpha) == 3     # a ranking that could go either way
 
 
 def _bold_column(md, header):
