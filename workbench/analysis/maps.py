@@ -12,7 +12,7 @@ from plants.realization import system_matrix
 
 from workbench import guards
 from workbench.guards import UNSTABLE_TOL
-from workbench.app.progress import Progress
+from workbench.progress import Progress
 from workbench.analysis.sweep import stack_models
 
 

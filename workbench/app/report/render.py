@@ -21,7 +21,7 @@ from workbench.family import as_model
 from workbench.analysis.maps import stability_map
 from workbench.analysis.margins import broken_loop, siso_response
 from workbench.analysis.modes import modes
-from workbench.app.progress import Progress
+from workbench.progress import Progress
 from workbench.analysis.ride import acceleration_psd
 from workbench.analysis.rootlocus import root_locus
 from workbench.closedloop import closed_loop
