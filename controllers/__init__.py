@@ -11,7 +11,8 @@ from .systems import close_loop, relative_steering_controller
 from plants.exports import register_moved
 
 register_moved({"controllers.design.lpv": "controllers.design.lpv_synthesis",
-                "controllers.design.schedule": "controllers.scheduled"})
+                "controllers.design.schedule": "controllers.scheduled",
+                "controllers.design.options": "plants.validation"})
 
 __all__ = ["Controller", "FixedController", "GeneralGains", "SCHEDULE_RULE", "ScheduledController", "as_controller",
            "close_loop", "controller", "gains_controller", "load_controller", "passive_asymmetric",

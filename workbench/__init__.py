@@ -77,6 +77,7 @@ register_moved({
     "workbench.study": "workbench.app.study",
     "workbench.report": "workbench.app.report",
     "workbench.cli": "workbench.app.cli",
+    "workbench.guards": "plants.validation",
     "workbench.cli_support": "workbench.app.cli_support",
     "workbench.cli_designs": "workbench.app.cli_designs",
     **{f"workbench.{m}": f"workbench.analysis.{m}" for m in (

@@ -23,7 +23,7 @@ from scipy.optimize import brentq
 from plants import ModelError
 from plants.numerics.stability_margins import return_ratio, siso_margins
 
-from . import options as opt
+from plants import validation
 from . import signals
 from .result import Design
 
@@ -81,11 +81,11 @@ def loop_shaping(problem, *, sensor: str = "dphi_rel", crossover_hz: float = 2.0
         if s not in problem.sensors:
             raise ModelError(f"loop_shaping: sensor {s!r} is not among the problem's sensors "
                              f"{list(problem.sensors)}; pass sensor= one of their kinds")
-    crossover_hz = opt.number(crossover_hz, "loop_shaping: crossover_hz", unit="Hz", lo=0)
-    washout_hz = opt.number(washout_hz, "loop_shaping: washout_hz", unit="Hz", lo=0)
+    crossover_hz = validation.number(crossover_hz, "loop_shaping: crossover_hz", unit="Hz", lo=0)
+    washout_hz = validation.number(washout_hz, "loop_shaping: washout_hz", unit="Hz", lo=0)
     if isinstance(ratios, str) or not hasattr(ratios, "__iter__") or not list(ratios):
         raise ModelError(f"loop_shaping: ratios = {ratios!r}: expected a list of lead ratios > 0")
-    ratios = [opt.number(a, "loop_shaping: ratios[]", lo=0) for a in ratios]
+    ratios = [validation.number(a, "loop_shaping: ratios[]", lo=0) for a in ratios]
     if washout_hz >= crossover_hz:
         raise ModelError(f"loop_shaping: washout_hz = {washout_hz} must lie below crossover_hz = {crossover_hz}")
     P = problem.vehicle_plant(sens)

@@ -38,7 +38,7 @@ from plants.numerics.lti_response import Response
 from plants.realization import system_matrix
 from plants.units import speed_to_si
 
-from . import options as opt
+from plants import validation
 from . import signals
 from .check import achieved
 from .problem import DesignProblem
@@ -165,7 +165,7 @@ def fixed_structured(params, carbody="rpb", truck="rc", yaw_secondary="parallel"
     it is met and by how much — never a silent pass."""
     if carbody not in ("lmo", "rpb"):
         raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
-    sensors = opt.names(sensors, "sensors")
+    sensors = validation.names(sensors, "sensors")
     for s in sensors:
         if s != signals.kind(s):
             raise ModelError(f"fixed_structured: sensor {s!r}: give the kind without a truck suffix (the same law "
@@ -175,21 +175,21 @@ def fixed_structured(params, carbody="rpb", truck="rc", yaw_secondary="parallel"
         if k not in KINDS:
             raise ModelError(f"fixed_structured: sensor {k!r}: the structure takes {list(KINDS)}")
     kinds = tuple(k for k in KINDS if k in kinds)                 # the law's own signal order
-    washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0)
-    rolloff_hz = opt.number(rolloff_hz, "rolloff_hz", unit="Hz", lo=0, allow_none=True)
-    lead = opt.flag(lead, "lead")
-    lo, hi = opt.speed_pair(speed_range, "speed_range")
-    opt.speed_pair(low_range, "low_range")
-    design_speeds = opt.speed_list(design_speeds, "design_speeds")
+    washout_hz = validation.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0)
+    rolloff_hz = validation.number(rolloff_hz, "rolloff_hz", unit="Hz", lo=0, allow_none=True)
+    lead = validation.flag(lead, "lead")
+    lo, hi = validation.speed_pair(speed_range, "speed_range")
+    validation.speed_pair(low_range, "low_range")
+    design_speeds = validation.speed_list(design_speeds, "design_speeds")
     for i, v in enumerate(design_speeds):
         if not lo * (1 - 1e-12) <= v <= hi * (1 + 1e-12):
             raise ModelError(f"design_speeds[{i}] = {v:.4g} m/s: outside speed_range {lo:.4g}–{hi:.4g} m/s (the law "
                              "is tuned over speed_range and checked at the design speeds within it)")
-    zeta_min = opt.number(zeta_min, "zeta_min", lo=0, hi=1)
-    gm_db = opt.number(gm_db, "gm_db (dB)", lo=0)
-    pm_deg = opt.number(pm_deg, "pm_deg (deg)", lo=0, hi=90)
-    disk_multi = opt.number(disk_multi, "disk_multi", lo=0, hi=2)
-    maxiter = opt.whole(maxiter, "maxiter")
+    zeta_min = validation.number(zeta_min, "zeta_min", lo=0, hi=1)
+    gm_db = validation.number(gm_db, "gm_db (dB)", lo=0)
+    pm_deg = validation.number(pm_deg, "pm_deg (deg)", lo=0, hi=90)
+    disk_multi = validation.number(disk_multi, "disk_multi", lo=0, hi=2)
+    maxiter = validation.whole(maxiter, "maxiter")
     omega = np.logspace(-2, 3, 400)
     T = _Tuner(params, carbody, truck, yaw_secondary, kinds, washout_hz, rolloff_hz, speed_range,
                [speed_to_si(v) for v in design_speeds], low_range, weights, noise, omega)

@@ -23,7 +23,7 @@ import numpy as np
 
 from plants import ModelError
 
-from . import options as opt
+from plants import validation
 from .check import achieved
 from .lqg import _check_effort
 from .norms import closed_loop, hinf_norm  # noqa: F401 (hinf_norm re-exported)
@@ -43,7 +43,7 @@ def _child(conn, name, args, kwargs):
         import slycot
         conn.send(("ok", getattr(slycot, name)(*args, **kwargs)))
     except Exception as exc:                                   # reported to the parent
-        conn.send(("error", opt.error_text(exc)))             # one line, never empty
+        conn.send(("error", validation.error_text(exc)))             # one line, never empty
     finally:
         conn.close()
 
@@ -51,7 +51,7 @@ def _child(conn, name, args, kwargs):
 def run_slicot(name, *args, time_limit_s: float = 60.0, advice: str = "raise time_limit_s", **kwargs):
     """Call ``slycot.<name>(*args)`` in a child process; kill it after ``time_limit_s``
     (``advice``: what the time-out message tells the caller to do — only options it has)."""
-    time_limit_s = opt.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
+    time_limit_s = validation.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
     ctx = mp.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(child, name, args, kwargs), daemon=True)
@@ -147,8 +147,8 @@ def hinf(problem, *, method: str = "optimal", gamma_tol: float = 1e-2, time_limi
     """
     if method not in ("optimal", "bisection"):
         raise ModelError(f"method = {method!r}: expected 'optimal' or 'bisection'")
-    gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
-    opt.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
+    gamma_tol = validation.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+    validation.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
     _check_effort(problem)
     sp = scale(problem)
     A, B, C, D = _zero_d22(sp)

@@ -37,7 +37,7 @@ import plants
 from plants import ModelError
 from plants.realization import first_order
 
-from controllers.design import options as opt
+from plants import validation
 from controllers.design import signals
 from controllers.design.problem import wd_design_filter
 from controllers.design.result import Design
@@ -301,15 +301,15 @@ class LPVProblem:
               speed_range=("10 ft/s", "600 ft/s"), sensors=None, noise=None, weights=None, roughness=None,
               washout_hz=0.05, solver="CLARABEL", gamma_start=50.0, gamma_tol=0.1, trim=1.0) -> "LPVProblem":
         """Validate the arguments of :func:`scheduled` and build the vertex plants and their scaling."""
-        lo, hi = opt.speed_pair(speed_range, "speed_range")
+        lo, hi = validation.speed_pair(speed_range, "speed_range")
         if carbody not in ("lmo", "rpb"):
             raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
         sens = _sensor_names(carbody, sensors)
-        noise_asd = opt.noise_levels(sens, noise)
-        washout_hz = opt.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
-        gamma_start = opt.number(gamma_start, "gamma_start", lo=0)
-        gamma_tol = opt.number(gamma_tol, "gamma_tol", lo=0, hi=1)
-        trim = opt.number(trim, "trim", lo=0, hi=1, hi_open=False)
+        noise_asd = validation.noise_levels(sens, noise)
+        washout_hz = validation.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
+        gamma_start = validation.number(gamma_start, "gamma_start", lo=0)
+        gamma_tol = validation.number(gamma_tol, "gamma_tol", lo=0, hi=1)
+        trim = validation.number(trim, "trim", lo=0, hi=1, hi_open=False)
         import cvxpy as cp
         if solver not in cp.installed_solvers():
             raise ModelError(f"solver = {solver!r}: not an installed cvxpy solver ({', '.join(cp.installed_solvers())})")
@@ -340,7 +340,7 @@ class LPVProblem:
 def _sensor_names(carbody, sensors) -> list:
     """The per-truck sensor names of the sensor kinds asked for (default :data:`DEFAULT_SENSORS`)."""
     sfx = [""] if carbody == "lmo" else ["1", "2"]
-    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in opt.names(sensors, "sensors"))
+    kinds = DEFAULT_SENSORS if sensors is None else tuple(signals.kind(s) for s in validation.names(sensors, "sensors"))
     if len(set(kinds)) != len(kinds):
         raise ModelError(f"sensors = {sensors!r}: each kind once (the per-truck copies are added)")
     if "omega_c" in kinds:

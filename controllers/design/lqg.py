@@ -14,7 +14,7 @@ import numpy as np
 from plants import ModelError
 
 from .check import achieved, closed_loop_facts
-from .options import error_text
+from plants.validation import error_text
 from .result import Design
 from .scaling import scale
 

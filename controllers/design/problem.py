@@ -37,7 +37,9 @@ from plants.statespace import rail_chain
 from plants.units import speed_to_si, to_si
 
 from . import signals
-from .options import names, noise_levels, number
+from plants.validation import names, number
+
+from .signals import noise_levels
 from .weights import weights_from
 
 #: ISO 2631-1 W_d (Annex A) without its 100 Hz band limit: f1 = 0.4 Hz, f3 = f4 = 2 Hz, Q4 = 0.63

@@ -17,7 +17,7 @@ from slycot import ab09md
 
 from plants import ModelError
 
-from . import options as opt
+from plants import validation
 from .check import achieved, balanced
 from .norms import closed_loop, h2_lyapunov, hinf_norm
 from .result import Design
@@ -40,8 +40,8 @@ def reduce_order(design: Design, *, tol: float = 0.01, step: int = 2) -> Design:
     module docstring); ``design`` itself if no lower order does."""
     if not isinstance(design, Design):
         raise ModelError(f"reduce_order: expected a Design (from lqg, h2, hinf, ...), got {type(design).__name__}")
-    tol = opt.number(tol, "tol", lo=0, hi=1)
-    step = opt.whole(step, "step")
+    tol = validation.number(tol, "tol", lo=0, hi=1)
+    step = validation.whole(step, "step")
     problem, K = design.problem, design.controller
     if problem is None or K.nstates < 4:
         return design

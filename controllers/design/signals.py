@@ -7,7 +7,10 @@ the sensor's unit per √Hz) through ``DesignProblem(noise={...})`` or a study f
 """
 from __future__ import annotations
 
-from plants import ModelError
+import math
+
+from plants import ModelError, SignalError
+from plants.units import to_si
 
 #: sensor kind -> (SI unit, assumed one-sided noise ASD in unit/√Hz, what it is)
 SENSORS = {
@@ -59,3 +62,25 @@ def ride_locations(carbody: str) -> dict:
 
 def tracking_outputs(carbody: str) -> tuple:
     return ("te",) if carbody == "lmo" else ("te1", "te2")
+
+
+def noise_levels(sensors, noise, name="noise"):
+    """{sensor: one-sided noise ASD in SI/√Hz} for ``sensors`` from the user's ``noise``
+    (sensor name → number or unit string; keys must be among ``sensors``), defaults from
+    :data:`SENSORS`; every level finite and > 0."""
+    if noise is None:
+        noise = {}
+    if not hasattr(noise, "items"):
+        raise ModelError(f"{name} = {noise!r}: expected a table {{sensor: level}}")
+    unknown = sorted(set(noise) - set(sensors))
+    if unknown:
+        raise SignalError(f"{name}: {unknown[0]!r} is not one of the problem's sensors {list(sensors)}")
+    out = {}
+    for s in sensors:
+        unit, default, _ = SENSORS[kind(s)]
+        v = to_si(noise.get(s, default), f"{unit}/Hz**0.5", f"{name}.{s}")
+        if not (math.isfinite(v) and v > 0):
+            raise ModelError(f"{name}.{s} = {v!r}: must be finite and > 0 (a noiseless sensor makes the "
+                             "estimation problem singular)")
+        out[s] = v
+    return out

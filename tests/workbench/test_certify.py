@@ -283,8 +283,8 @@ def test_dense_grid_backstop_refuses_a_p_that_only_the_vertices_accept(baseline,
 def test_certify_respects_the_work_size_cap(baseline, monkeypatch):
     """The dense check grid counts against the 'map_points' cap like any map: a cap below
     2·n_grid·5^k points is refused before any closed loop is assembled, naming the cap."""
-    from workbench import guards
-    monkeypatch.setitem(guards.LIMITS, "map_points", 1000)
-    with pytest.raises(guards.GridSizeError, match=r"certify: dense check grid .* 2,000 points exceeds the limit "
+    from plants import validation
+    monkeypatch.setitem(validation.LIMITS, "map_points", 1000)
+    with pytest.raises(validation.GridSizeError, match=r"certify: dense check grid .* 2,000 points exceeds the limit "
                                                    r"of 1,000 \('map_points'\)"):
         certify(dict(params=baseline, carbody="lmo"), speed_range=(10.0, 60.0), n_grid=1000)

@@ -9,8 +9,8 @@ import pytest
 import plants
 import workbench
 from plants import ModelError, ParameterError
-from workbench import guards
-from workbench.guards import GridSizeError
+from plants import validation
+from plants.validation import GridSizeError
 from conftest import FT, MPH
 
 F = np.logspace(-1, 2, 400)
@@ -226,15 +226,15 @@ def test_caps_say_the_size_the_limit_and_how_to_raise_it(fam, monkeypatch):
     with pytest.raises(GridSizeError, match=re.escape(
             "critical_speeds: speed_range 1–1e+07 m/s at grid_step 0.25 m/s: 39,999,997 points exceeds "
             "the limit of 200,000 ('speed_grid'); use a coarser grid, or raise the limit with "
-            "RAILWB_LIMIT_SPEED_GRID=N (environment) or workbench.guards.LIMITS['speed_grid'] = N")):
+            "RAILWB_LIMIT_SPEED_GRID=N (environment) or plants.validation.LIMITS['speed_grid'] = N")):
         workbench.critical_speeds(fam, (1.0, 1e7))
-    monkeypatch.setitem(guards.LIMITS, "response_points", 1000)
+    monkeypatch.setitem(validation.LIMITS, "response_points", 1000)
     with pytest.raises(GridSizeError, match=r"acceleration_psd: 2,000 frequencies × 1 speeds: 2,000 points"):
         workbench.acceleration_psd(fam, np.logspace(-1, 2, 2000), [40.0])
-    monkeypatch.setitem(guards.LIMITS, "map_points", 100)
+    monkeypatch.setitem(validation.LIMITS, "map_points", 100)
     with pytest.raises(GridSizeError, match=r"stability_map: 11 values × 11 speeds: 121 points"):
         workbench.stability_map(fam, "K_b", np.linspace(1e6, 2e6, 11), np.linspace(10, 20, 11))
-    monkeypatch.setitem(guards.LIMITS, "parameter_values", 10)
+    monkeypatch.setitem(validation.LIMITS, "parameter_values", 10)
     with pytest.raises(GridSizeError, match=r"values of 'K_b': 11 points exceeds the limit of 10"):
         workbench.root_locus(fam, "K_b", np.linspace(1e6, 2e6, 11), speed=40.0)
     # the environment variable raises (or lowers) a cap
@@ -252,3 +252,17 @@ def test_response_chunks_do_not_change_the_numbers(fam, monkeypatch):
     whole = workbench.acceleration_psd(fam, F, [40.0, 80.0]).psd
     monkeypatch.setattr(response, "CHUNK_POINTS", 7)
     np.testing.assert_allclose(workbench.acceleration_psd(fam, F, [40.0, 80.0]).psd, whole, rtol=1e-13)
+
+
+def test_score_respects_the_work_size_caps(baseline, monkeypatch):
+    """score's per-speed frequency responses count against 'response_points' and its
+    stability scan against 'speed_grid', like every other analysis."""
+    import workbench
+    fam = dict(params=baseline, carbody="lmo")
+    monkeypatch.setitem(validation.LIMITS, "response_points", 2000)
+    with pytest.raises(GridSizeError, match=r"score: 2 speeds × 1,500 frequencies: 3,000 points exceeds the limit"):
+        workbench.score(fam, speeds=["100 mph", "150 mph"], margins=False)
+    monkeypatch.setitem(validation.LIMITS, "response_points", 10**6)
+    monkeypatch.setitem(validation.LIMITS, "speed_grid", 100)
+    with pytest.raises(GridSizeError, match=r"score: stability scan of n_grid = 600 speeds: 600 points"):
+        workbench.score(fam, speeds=["100 mph"], margins=False)

@@ -8,7 +8,7 @@ import numpy as np
 
 from plants import ModelError
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 
 
@@ -146,7 +146,7 @@ def steady_curving(family, speeds) -> SteadyCurving:
             model.config["carbody"] == "rpb":
         raise ModelError(f"steady curving needs a relative-sensing controller (D1 = D2, D7 = D8, "
                          f"D13 = D16 = 0); got {g}")
-    V = guards.speeds(speeds)
+    V = validation.speeds(speeds)
     p = model.params
     kh = p.k * p.h
     sfx = ("",) if model.config["carbody"] == "lmo" else ("1", "2")

@@ -10,8 +10,8 @@ from scipy.ndimage import binary_dilation
 from plants import ModelError
 from plants.realization import system_matrix
 
-from workbench import guards
-from workbench.guards import UNSTABLE_TOL
+from plants import validation
+from plants.validation import UNSTABLE_TOL
 from workbench.progress import Progress
 from workbench.analysis.sweep import stack_models
 
@@ -145,9 +145,9 @@ def _map_args(mode, coarse, param, values):
     """The arguments both map kinds share, validated: (coarse, the parameter's name, values ascending)."""
     if mode not in ("full", "adaptive"):
         raise ModelError(f"mode={mode!r}: expected 'full' or 'adaptive'")
-    coarse = guards.count(coarse, "coarse", minimum=1)
+    coarse = validation.count(coarse, "coarse", minimum=1)
     name = getattr(param, "__name__", param)
-    return coarse, name, guards.value_grid(values, f"values of {name!r}")
+    return coarse, name, validation.value_grid(values, f"values of {name!r}")
 
 
 def speed_map(family, param, values, speeds, *, mode: str = "full", coarse: int = 8,
@@ -155,8 +155,8 @@ def speed_map(family, param, values, speeds, *, mode: str = "full", coarse: int 
     """Stability over ``param`` × speed (see :func:`stability_map`): one model stack along
     ``param``, the damping C0 + C1/V formed per speed."""
     coarse, name, values = _map_args(mode, coarse, param, values)
-    speeds = guards.speed_grid(speeds, "speeds", min_size=2)
-    guards.check_size(f"stability_map: {values.size:,} values × {speeds.size:,} speeds",
+    speeds = validation.speed_grid(speeds, "speeds", min_size=2)
+    validation.check_size(f"stability_map: {values.size:,} values × {speeds.size:,} speeds",
                       values.size * speeds.size, "map_points")
     stack = stack_models(family, param, values)
     grid = _SpeedColumns(stack, speeds)
@@ -168,15 +168,15 @@ def plane_map(family, param, values, param2, values2, speed, *, mode: str = "ful
     """Stability over ``param`` × ``param2`` at one ``speed`` (see :func:`stability_map`):
     one model stack along ``param`` per value of ``param2``."""
     coarse, name, values = _map_args(mode, coarse, param, values)
-    speeds = guards.speeds(speed)
+    speeds = validation.speeds(speed)
     if speeds.size != 1:
         raise ModelError("a two-parameter map is at one speed: give speeds as a single value > 0 (m/s)")
     from workbench.analysis.sweep import family_at
     name2 = getattr(param2, "__name__", param2)
     if values2 is None:
         raise ModelError(f"stability_map: param2 = {name2!r} needs values2 (its grid, SI)")
-    vals2 = guards.value_grid(values2, f"values2 of {name2!r}", min_size=2)
-    guards.check_size(f"stability_map: {values.size:,} values × {vals2.size:,} values2",
+    vals2 = validation.value_grid(values2, f"values2 of {name2!r}", min_size=2)
+    validation.check_size(f"stability_map: {values.size:,} values × {vals2.size:,} values2",
                       values.size * vals2.size, "map_points")
     stacks = [stack_models(family_at(family, param2, v), param, values) for v in vals2]
     grid = _ParamColumns(stacks, speeds[0])

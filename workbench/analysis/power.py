@@ -8,7 +8,7 @@ import numpy as np
 from plants.frequency import output_response, solve
 from plants.model import Output
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 from workbench.analysis.response import CHUNK_POINTS, pole_patch
 from workbench.analysis.ride import DEFAULT_ROUGHNESS, rail_psd, roughness_m
@@ -35,7 +35,7 @@ class ControlPower:
         return self.watts / HP
 
     def to_dict(self) -> dict:
-        n = guards.nan_to_none
+        n = validation.nan_to_none
         return {"speeds_m_s": self.speeds.tolist(), "band_hz": list(self.band_hz),
                 "stable": [bool(s) for s in self.stable], "status": list(self.status),
                 "watts": n(self.watts), "hp": n(self.hp),
@@ -52,10 +52,10 @@ def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 8000,
     supply power; a passive element would show ≤ 0.  At an unstable speed: NaN.
     """
     model = as_model(family)
-    V = guards.speeds(speeds)
-    band_hz = guards.band(band_hz)
-    n_freq = guards.count(n_freq, "n_freq", minimum=2)
-    guards.check_size(f"control_power: n_freq = {n_freq:,} × {V.size} speeds", n_freq * V.size, "response_points")
+    V = validation.speeds(speeds)
+    band_hz = validation.band(band_hz)
+    n_freq = validation.count(n_freq, "n_freq", minimum=2)
+    validation.check_size(f"control_power: n_freq = {n_freq:,} × {V.size} speeds", n_freq * V.size, "response_points")
     roughness = roughness_m(roughness)
     stable, status = stability_status(model, V)
     w_lo, w_hi = 2 * np.pi * band_hz[0], 2 * np.pi * band_hz[1]
@@ -64,7 +64,7 @@ def control_power(family, speeds, *, band_hz=(0.3, 30.0), n_freq: int = 8000,
     w = np.unique(np.concatenate([np.logspace(np.log10(w_lo), np.log10(w_hi), n_freq),
                                   pole_patch(model, V, w_lo, w_hi, n=2001, max_damping=0.2)]))
     Vs = V[stable]
-    guards.check_size(f"control_power: {w.size:,} frequencies × {Vs.size} speeds", w.size * Vs.size,
+    validation.check_size(f"control_power: {w.size:,} frequencies × {Vs.size} speeds", w.size * Vs.size,
                       "response_points")
     per = {name: np.full(V.size, np.nan) for name in model.actuators}
     z = np.zeros(model.n_dof)

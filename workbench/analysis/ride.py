@@ -14,7 +14,7 @@ from plants import ModelError, Plant
 from plants.presets import ROUGHNESS_A
 from plants.units import G_ACCEL, speed_to_si, to_si
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 from workbench.analysis.response import output_rows, pole_patch, rail_response
 from workbench.analysis.stability import stability_status
@@ -36,7 +36,7 @@ MAX_NODES = 1000
 
 def roughness_m(value) -> float:
     """Rail roughness parameter A (Eq. 3.11.3) in m: a number (m), quantity or string, > 0."""
-    return guards.positive(value, "roughness", "m")
+    return validation.positive(value, "roughness", "m")
 
 
 def rail_psd(omega, speed, roughness: float = DEFAULT_ROUGHNESS):
@@ -57,7 +57,7 @@ def _family_and_speeds(plant_or_family, speeds):
         return plant_or_family.model, np.array([plant_or_family.speed])
     if speeds is None:
         raise ModelError("speeds (m/s) are required with a plant family")
-    return as_model(plant_or_family), guards.speeds(speeds)
+    return as_model(plant_or_family), validation.speeds(speeds)
 
 
 def _log_grid(band_hz, n=INDEX_GRID_POINTS):
@@ -103,7 +103,7 @@ class AccelerationPSD:
         resonance is integrated and its peak found however narrow it is, plus the object's
         grid in the band — or, with ``own_grid`` (or where the object's grid does not
         cover the band), a log grid of the band itself.  NaN at an unstable speed."""
-        lo, hi = guards.band(band_hz)
+        lo, hi = validation.band(band_hz)
         grid = self.frequency_hz
         inside = (grid >= lo) & (grid <= hi)
         if self.model is None:
@@ -129,7 +129,7 @@ class AccelerationPSD:
     def largest(self, band_hz, scale=None):
         """Per speed, (f Hz, value) where PSD·``scale(f)`` is largest in ``band_hz`` (0 < low <
         high) on the pole-resolved grid (see :meth:`resolved`); NaN where unstable."""
-        guards.band(band_hz)
+        validation.band(band_hz)
         out_f, out_v = np.full(len(self.speeds), np.nan), np.full(len(self.speeds), np.nan)
         for i in np.flatnonzero(self.stable):
             f, p = self.resolved(i, band_hz)
@@ -146,7 +146,7 @@ class AccelerationPSD:
     def to_dict(self) -> dict:
         return {"frequency_hz": self.frequency_hz.tolist(), "speeds_m_s": self.speeds.tolist(),
                 "stable": [bool(s) for s in self.stable], "status": list(self.status),
-                "psd_g2_per_hz": guards.nan_to_none(self.psd), "location": self.location,
+                "psd_g2_per_hz": validation.nan_to_none(self.psd), "location": self.location,
                 "approximation": self.approximation, "lfa_g2_per_hz": self.lfa.tolist(),
                 "hfa_g2_per_hz": self.hfa.tolist(), "hfe_g2_per_hz": self.hfe.tolist(),
                 "nodes_hz": [list(n) for n in self.nodes_hz], "roughness_m": self.roughness_m}
@@ -167,8 +167,8 @@ def acceleration_psd(plant_or_family, frequency_hz, speeds=None, *, location="a_
     if approximation not in ("exact", "envelope"):
         raise ModelError(f"approximation={approximation!r}: expected 'exact' or 'envelope'")
     model, V = _family_and_speeds(plant_or_family, speeds)
-    f = guards.frequencies(frequency_hz)
-    guards.check_size(f"acceleration_psd: {f.size:,} frequencies × {V.size} speeds", f.size * V.size,
+    f = validation.frequencies(frequency_hz)
+    validation.check_size(f"acceleration_psd: {f.size:,} frequencies × {V.size} speeds", f.size * V.size,
                       "response_points")
     roughness = roughness_m(roughness)
     w = 2 * np.pi * f
@@ -224,7 +224,7 @@ class RideIndices:
     status: list = None
 
     def to_dict(self) -> dict:
-        n = guards.nan_to_none
+        n = validation.nan_to_none
         return {"speeds_m_s": self.speeds.tolist(), "band_hz": list(self.band_hz),
                 "stable": [bool(s) for s in self.stable], "status": list(self.status),
                 "rms_m_s2": n(self.rms_m_s2), "rms_g": n(self.rms_g),
@@ -245,7 +245,7 @@ def ride_indices(asd: AccelerationPSD, band_hz=(0.3, 30.0), iso_band_hz=(0.5, 80
     """
     if not isinstance(asd, AccelerationPSD):
         raise ModelError(f"ride_indices: expected an AccelerationPSD, got {type(asd).__name__}")
-    band_hz, iso_band_hz = guards.band(band_hz, "band_hz"), guards.band(iso_band_hz, "iso_band_hz")
+    band_hz, iso_band_hz = validation.band(band_hz, "band_hz"), validation.band(iso_band_hz, "iso_band_hz")
     lo = min(band_hz[0], iso_band_hz[0], SPERLING_BAND_HZ[0])
     hi = max(band_hz[1], iso_band_hz[1], SPERLING_BAND_HZ[1])
     ms, aw, wz = (np.full(len(asd.speeds), np.nan) for _ in range(3))

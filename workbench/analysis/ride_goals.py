@@ -15,7 +15,7 @@ from plants import ModelError
 from plants.loading import read_toml, read_utf8
 from plants.units import show
 
-from workbench import guards
+from plants import validation
 
 
 @dataclass(frozen=True)
@@ -32,8 +32,8 @@ class RideGoal:
         if not isinstance(self.name, str) or not self.name.strip():
             raise ModelError(f"ride goal name = {self.name!r}: expected a non-empty string")
         where = f"ride goal {self.name!r}"
-        f = guards.real_array(self.frequency_hz, f"{where}: frequency_hz", min_size=0, positive=True)
-        p = guards.real_array(self.psd_g2_per_hz, f"{where}: psd_g2_per_hz", min_size=0, positive=True)
+        f = validation.real_array(self.frequency_hz, f"{where}: frequency_hz", min_size=0, positive=True)
+        p = validation.real_array(self.psd_g2_per_hz, f"{where}: psd_g2_per_hz", min_size=0, positive=True)
         if f.shape != p.shape or f.size < 2:
             raise ModelError(f"{where}: need >= 2 (frequency, psd) pairs of equal length, got "
                              f"{f.size} frequencies and {p.size} values")
@@ -128,7 +128,7 @@ def _from_csv(path, text):
                              f"got {len(row)}: {ln.strip()!r}")
         vals = []
         for col, x in zip(("frequency_hz", "psd_g2_per_hz"), row):
-            v = guards.parse_positive(x)
+            v = validation.parse_positive(x)
             if v is None:
                 raise ModelError(f"{path}:{n}: {col} = {x.strip()!r}: expected a finite number > 0")
             vals.append(v)

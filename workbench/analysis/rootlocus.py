@@ -11,7 +11,7 @@ from plants import ModelError
 from plants.realization import system_matrix
 from plants.units import speed_to_si
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 from workbench.analysis.margins import loop_statespace
 from workbench.analysis.modes import energy_split, label_from_split
@@ -71,14 +71,14 @@ def root_locus(family, param, values, *, speed=None, refine: int = 4) -> RootLoc
     approaches.  ``values`` form a strictly monotonic grid (kept ascending); speeds (as
     values or ``speed=``) are m/s numbers, quantities or strings ('100 mph'), > 0.
     """
-    refine = guards.count(refine, "refine", minimum=0, maximum=20)
+    refine = validation.count(refine, "refine", minimum=0, maximum=20)
     if isinstance(param, str) and param == "speed":
         if speed is not None:
             raise ModelError("root_locus: param='speed' runs over the speeds in values; do not give speed=")
-        values = guards.speed_grid(values, "values (speeds)")
-        guards.check_size("values (speeds)", values.size, "parameter_values")
+        values = validation.speed_grid(values, "values (speeds)")
+        validation.check_size("values (speeds)", values.size, "parameter_values")
     else:
-        values = guards.value_grid(values, f"values of {getattr(param, '__name__', param)!r}")
+        values = validation.value_grid(values, f"values of {getattr(param, '__name__', param)!r}")
         if speed is None:
             raise ModelError("root_locus: give speed= (m/s) unless the parameter is the speed")
         speed = speed_to_si(speed)
@@ -95,7 +95,7 @@ def root_locus(family, param, values, *, speed=None, refine: int = 4) -> RootLoc
             break
         extra = [0.5 * (values[k - 1] + values[k]) for k in jumps]
         values = np.sort(np.r_[values, extra])
-        guards.check_size(f"root_locus: {values.size:,} values after refining close approaches",
+        validation.check_size(f"root_locus: {values.size:,} values after refining close approaches",
                           values.size, "parameter_values")
     poles = track_branches(lam)
     n = model.n_dof
@@ -117,7 +117,7 @@ def siso_loop(family, param, value0, *, speed):
     one (e.g. a mass) raises :class:`ModelError`.
     """
     speed = speed_to_si(speed)
-    value0 = float(guards.real_array([value0], "value0")[0])
+    value0 = float(validation.real_array([value0], "value0")[0])
     stack = stack_models(family, param, [value0, value0 + 0.5, value0 + 1.0])
     if not stack.affine:
         raise ModelError(f"parameter {param!r} does not enter the model affinely; no SISO loop")

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from plants import ModelError
+from plants import ModelError, validation
 from plants.units import FT, INCH, MPH, speed_to_si, speeds_to_si
 
 from workbench.analysis.curving import steady_curving
@@ -315,6 +315,10 @@ def score(family, controller=None, *, speeds, speed_range=None, name=None, n_gri
     if not isinstance(family, Mapping):
         raise ModelError(f"family: expected a mapping of plants.build arguments, got {type(family).__name__}")
     V = speeds_to_si(speeds, "speeds")
+    validation.check_size(f"score: {V.size:,} speeds × {F_HZ.size:,} frequencies", V.size * F_HZ.size,
+                          "response_points")
+    if isinstance(n_grid, (int, np.integer)) and not isinstance(n_grid, bool):
+        validation.check_size(f"score: stability scan of n_grid = {n_grid:,} speeds", int(n_grid), "speed_grid")
     rng = (1.0, 1.5 * float(V.max())) if speed_range is None else tuple(speeds_to_si(speed_range, "speed_range"))
     if len(rng) != 2 or not rng[0] < rng[1]:
         raise ModelError(f"speed_range = {speed_range!r}: expected (low, high) with low < high")

@@ -11,10 +11,10 @@ from plants import ModelError
 from plants.realization import system_matrix
 from plants.units import FT, MPH, speed_to_si
 
-from workbench import guards
+from plants import validation
 from workbench.closedloop import closed_loop
 from workbench.family import as_model
-from workbench.guards import UNSTABLE_TOL
+from plants.validation import UNSTABLE_TOL
 from workbench.analysis.modes import Mode, modes
 
 __all__ = ["UNSTABLE_TOL", "Crossing", "CriticalSpeeds", "critical_speeds", "least_damped",
@@ -30,7 +30,7 @@ def spectral_abscissa(model, speeds) -> np.ndarray:
     ``model`` is a model or a plant family; ``speeds`` in m/s (or quantities/strings).
     """
     model = as_model(model)
-    V = guards.speeds(speeds)
+    V = validation.speeds(speeds)
     out = np.empty(V.size)
     for i in range(0, V.size, _CHUNK):
         out[i:i + _CHUNK] = np.linalg.eigvals(system_matrix(model, V[i:i + _CHUNK])).real.max(axis=-1)
@@ -133,10 +133,10 @@ def critical_speeds(family, speed_range=(1.0, 150.0), *, grid_step=0.25, xtol=0.
     lo, hi = (speed_to_si(v, f"speed_range[{i}]") for i, v in enumerate(speed_range))
     if not lo < hi:
         raise ModelError(f"speed_range = {speed_range!r}: expected V_min < V_max")
-    grid_step = guards.positive(grid_step, "grid_step", "m/s")
-    xtol = guards.positive(xtol, "xtol", "m/s")
+    grid_step = validation.positive(grid_step, "grid_step", "m/s")
+    xtol = validation.positive(xtol, "xtol", "m/s")
     n = max(2, int(np.ceil((hi - lo) / grid_step)) + 1)
-    guards.check_size(f"critical_speeds: speed_range {lo:g}–{hi:g} m/s at grid_step {grid_step:g} m/s",
+    validation.check_size(f"critical_speeds: speed_range {lo:g}–{hi:g} m/s at grid_step {grid_step:g} m/s",
                       n, "speed_grid")
     V = np.linspace(lo, hi, n)
     return crossings_on_grid(model, V, spectral_abscissa(model, V), xtol=xtol)

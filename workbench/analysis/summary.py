@@ -8,7 +8,7 @@ import numpy as np
 from plants import ModelError
 from plants.units import INCH, MPH
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 from workbench.analysis.margins import loop_margins
 from workbench.analysis.power import control_power
@@ -70,7 +70,7 @@ def design_summary(family, speeds, *, name="design", speed_range=(1.0, 150.0),
                    location=None, actuator=None) -> DesignSummary:
     """Summarise ``family`` at ``speeds`` (m/s); see :class:`DesignSummary`."""
     model = as_model(family)
-    V = guards.speeds(speeds)
+    V = validation.speeds(speeds)
     location = location or ("a_c" if model.config["carbody"] == "lmo" else "a_c2")
     controlled = any(np.any(u) for u in model.U)
     if actuator is None and controlled:
@@ -78,7 +78,7 @@ def design_summary(family, speeds, *, name="design", speed_range=(1.0, 150.0),
     if actuator is not None and actuator not in model.actuators:
         raise ModelError(f"actuator = {actuator!r}: expected one of {list(model.actuators)}")
     f = np.logspace(-1, 2, 3000)
-    guards.check_size(f"design_summary: {V.size:,} speeds × {f.size:,} frequencies", V.size * f.size,
+    validation.check_size(f"design_summary: {V.size:,} speeds × {f.size:,} frequencies", V.size * f.size,
                       "response_points")
     crit = critical_speeds(model, speed_range)
     stable, status = stability_status(model, V)

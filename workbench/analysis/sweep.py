@@ -25,7 +25,7 @@ from plants import ModelError
 from plants.control_law import GAIN_NAMES
 from plants.params import field_names
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 
 EPS = ("eps1", "eps2", "eps3")
@@ -81,8 +81,8 @@ class ModelStack:
 def stack_models(family, param, values) -> ModelStack:
     """Assemble the family along ``param`` (see module docstring); ``values`` as given
     (the callers make them an ascending grid)."""
-    values = guards.real_array(values, f"values of {getattr(param, '__name__', param)!r}")
-    guards.check_size(f"values of {getattr(param, '__name__', param)!r}", values.size, "parameter_values")
+    values = validation.real_array(values, f"values of {getattr(param, '__name__', param)!r}")
+    validation.check_size(f"values of {getattr(param, '__name__', param)!r}", values.size, "parameter_values")
     if not isinstance(family, Mapping):
         raise ModelError("family: expected a mapping of plants.build arguments (without speed)")
     build = lambda v: as_model(family_at(family, param, v))

@@ -9,7 +9,7 @@ from scipy.special import sici
 from plants import ModelError
 from plants.units import INCH
 
-from workbench import guards
+from plants import validation
 from workbench.family import as_model
 from workbench.analysis.response import output_rows, pole_patch, rail_response
 from workbench.analysis.ride import DEFAULT_ROUGHNESS, roughness_m
@@ -49,7 +49,7 @@ class TrackingError:
         return self.rms_m / INCH
 
     def to_dict(self) -> dict:
-        n = guards.nan_to_none
+        n = validation.nan_to_none
         return {"speeds_m_s": self.speeds.tolist(), "stable": [bool(s) for s in self.stable],
                 "status": list(self.status), "rms_m": n(self.rms_m),
                 "rms_inch": n(self.rms_inch), "output": self.output,
@@ -75,15 +75,15 @@ def rms_tracking_error(family, speeds, *, output: str | None = None, roughness: 
     ``status`` says so.  Raises :class:`ModelError` if ``rtol`` is not reached.
     """
     model = as_model(family)
-    V = guards.speeds(speeds)
+    V = validation.speeds(speeds)
     roughness = roughness_m(roughness)
-    rtol = guards.positive(rtol, "rtol", "")
+    rtol = validation.positive(rtol, "rtol", "")
     if not rtol < 0.1:
         raise ModelError(f"rtol = {rtol!r}: expected a relative accuracy below 0.1 (e.g. 1e-4)")
-    max_doublings = guards.count(max_doublings, "max_doublings", minimum=1)
-    guards.check_size(f"rms_tracking_error: {V.size:,} speeds × 2,000 frequencies", V.size * 2000,
+    max_doublings = validation.count(max_doublings, "max_doublings", minimum=1)
+    validation.check_size(f"rms_tracking_error: {V.size:,} speeds × 2,000 frequencies", V.size * 2000,
                       "response_points")
-    guards.check_size(f"rms_tracking_error: max_doublings = {max_doublings} (a grid of "
+    validation.check_size(f"rms_tracking_error: max_doublings = {max_doublings} (a grid of "
                       f"{2000 * 2 ** (max_doublings - 1):,} frequencies)", 2000 * 2 ** (max_doublings - 1),
                       "response_points")
     if output is None:

@@ -14,7 +14,7 @@ import numpy as np
 from plants.units import MPH
 
 from workbench.app import cli_support as cs
-from workbench import guards
+from plants import validation
 from workbench.app.cli_support import designs as _designs
 from workbench.app.cli_support import emit as _emit
 from workbench.app.cli_support import study_of as _study
@@ -69,7 +69,7 @@ def cmd_asd(args):
     study = _study(args)
     if not args.fmin < args.fmax:
         raise ValueError(f"--fmin {args.fmin:g} Hz / --fmax {args.fmax:g} Hz: expected --fmin below --fmax")
-    guards.check_size(f"asd -n {args.n} frequencies × {len(study.speeds)} speeds", args.n * len(study.speeds),
+    validation.check_size(f"asd -n {args.n} frequencies × {len(study.speeds)} speeds", args.n * len(study.speeds),
                       "response_points")
     f = np.logspace(np.log10(args.fmin), np.log10(args.fmax), args.n)
     data, lines = [], []
@@ -89,8 +89,8 @@ def cmd_asd(args):
         ri = ride_indices(asd)                        # own grid: fixed bands, whatever --fmin/--fmax
         fp, pp = asd.peak((0.3, 5.0))
         entry = {"design": d.name, "location": loc, "speeds_m_s": list(study.speeds),
-                 "status": list(asd.status), "peak_hz": guards.nan_to_none(fp),
-                 "peak_g2_per_hz": guards.nan_to_none(pp), "ride": ri.to_dict()}
+                 "status": list(asd.status), "peak_hz": validation.nan_to_none(fp),
+                 "peak_g2_per_hz": validation.nan_to_none(pp), "ride": ri.to_dict()}
         if args.full:
             entry["asd"] = asd.to_dict()
         data.append(entry)

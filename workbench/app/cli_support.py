@@ -18,7 +18,7 @@ import numpy as np
 from plants.errors import ParameterError
 from plants.units import speed_to_si
 
-from workbench import guards
+from plants import validation
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -74,11 +74,11 @@ def one_line_warnings(stream=None):
 
 
 def frequency_hz(text: str) -> float:
-    """Option type: a finite frequency > 0 in Hz, within guards.FREQUENCY_RANGE_HZ."""
-    v = guards.parse_positive(text)
+    """Option type: a finite frequency > 0 in Hz, within validation.FREQUENCY_RANGE_HZ."""
+    v = validation.parse_positive(text)
     if v is None:
         raise argparse.ArgumentTypeError(f"expected a finite frequency > 0 in Hz, got {text!r}")
-    lo, hi = guards.FREQUENCY_RANGE_HZ
+    lo, hi = validation.FREQUENCY_RANGE_HZ
     if not lo <= v <= hi:
         raise argparse.ArgumentTypeError(f"expected a frequency in {lo:g}–{hi:g} Hz, got {text!r}")
     return v
@@ -128,7 +128,7 @@ def grid(text: str, option: str, *, positive: bool = False) -> np.ndarray:
         raise ValueError(f"{option} {text!r}: LOW and HIGH must differ")
     if positive and not (lo > 0 and hi > 0):
         raise ValueError(f"{option} {text!r}: speeds must be > 0 m/s")
-    guards.check_size(f"{option} {text!r}", int(n), "parameter_values")
+    validation.check_size(f"{option} {text!r}", int(n), "parameter_values")
     return np.linspace(lo, hi, int(n))
 
 
@@ -158,16 +158,16 @@ def designs(study, which):
 def _jsonable(obj):
     """Objects json cannot write as they are (a Path, a VehicleParams): their text or dict."""
     if hasattr(obj, "to_dict"):
-        return guards.json_safe(obj.to_dict())
+        return validation.json_safe(obj.to_dict())
     try:
-        return guards.json_safe(float(obj))
+        return validation.json_safe(float(obj))
     except (TypeError, ValueError):
         return str(obj)
 
 
 def emit(args, data, text):
     """``--json``: the data; otherwise the text."""
-    if args.json:                 # strict JSON: NaN as null, ±inf as "inf"/"-inf" (guards.json_safe)
-        print(json.dumps(guards.json_safe(data), indent=1, sort_keys=True, allow_nan=False, default=_jsonable))
+    if args.json:                 # strict JSON: NaN as null, ±inf as "inf"/"-inf" (validation.json_safe)
+        print(json.dumps(validation.json_safe(data), indent=1, sort_keys=True, allow_nan=False, default=_jsonable))
     else:
         print(text)

@@ -13,7 +13,7 @@ from plants import ParameterError
 from plants.loading import read_toml
 from plants.units import speed_to_si
 
-from workbench import guards
+from plants import validation
 from workbench.app.study_designs import model_designs
 from workbench.app.study_records import StudyDesign, StudyError, _at, _check_keys, _err, _string, _vehicle  # noqa: F401
 
@@ -95,7 +95,7 @@ def _study_table(doc, where):
     if len(rng) != 2 or not rng[0] < rng[1]:
         raise _err(where, "study.speed_range", "expected [low, high] with low < high")
     try:                                          # the critical-speed grid (0.25 m/s) must fit
-        guards.check_size(f"speed_range {rng[0]:g}–{rng[1]:g} m/s at 0.25 m/s",
+        validation.check_size(f"speed_range {rng[0]:g}–{rng[1]:g} m/s at 0.25 m/s",
                           int((rng[1] - rng[0]) / 0.25) + 1, "speed_grid")
     except ValueError as exc:
         raise _err(where, "study.speed_range", str(exc)) from None

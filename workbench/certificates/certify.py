@@ -27,7 +27,7 @@ import numpy as np
 from plants import ModelError
 from plants.units import FT
 
-from workbench import guards
+from plants import validation
 from workbench.certificates import lyapunov as lmi
 from workbench.certificates import piecewise
 from workbench.certificates.affine import (
@@ -238,7 +238,7 @@ def certify(family, controller=None, speed_range=None, *, decay_rate=0.0, dampin
                          "use 'common' or 'affine'")
 
     corners = np.array(list(itertools.product((0.0, 1.0), repeat=1 + k)))
-    guards.check_size(f"certify: dense check grid of about {2 * n_grid} speeds × {BOX_LEVELS}^{k} parameter "
+    validation.check_size(f"certify: dense check grid of about {2 * n_grid} speeds × {BOX_LEVELS}^{k} parameter "
                       "levels (n_grid)", 2 * n_grid * BOX_LEVELS ** k, "map_points")
     levels = [_theta_levels(lo, hi, n_grid)] + [np.linspace(0.0, 1.0, BOX_LEVELS)] * k
     U = np.array(list(itertools.product(*levels)))

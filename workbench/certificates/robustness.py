@@ -25,7 +25,7 @@ from plants.params import field_units
 from plants.realization import system_matrix
 from plants.units import speeds_to_si, to_si
 
-from workbench import guards
+from plants import validation
 from workbench.closedloop import closed_loop
 from workbench.analysis.scorecard import damping_ratios
 from workbench.analysis.stability import UNSTABLE_TOL
@@ -127,7 +127,7 @@ def robustness(family, controller=None, *, speeds, spread=None, n_samples=100_00
     chunk = _count(chunk, "chunk")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ModelError(f"seed = {seed!r}: expected a whole number ≥ 0")
-    guards.check_size("robustness: samples × speeds", n_samples * len(V), "monte_carlo_points")
+    validation.check_size("robustness: samples × speeds", n_samples * len(V), "monte_carlo_points")
     loop = closed_loop(family, controller)
     if not isinstance(loop.family, Mapping):
         raise ModelError(f"family: expected a mapping of plants.build arguments (params, carbody, "

@@ -1,11 +1,15 @@
-"""Guards shared by the public entries of the workbench: speeds and grids, frequency
-bands and positive quantities, the stability status per speed, and caps on work sizes.
+"""The one validation vocabulary of the project: every check of a public argument — speeds
+and grids, frequency bands, positive quantities and counts, numbers within a range, names,
+speed pairs — the caps on work sizes, the stability threshold per speed, and the strict-JSON
+conversion of results.
 
 Every check raises a :class:`ValueError` subclass (``plants.ParameterError``,
 ``plants.ModelError`` or :class:`GridSizeError`) whose message names the argument, the
-value and what was expected, so that the command line can print it as one line.
+value and what was expected, so that the command line can print it as one line; the
+design routines call the same checks before any synthesis starts.
 """
 from __future__ import annotations
+
 
 import math
 import os
@@ -14,7 +18,7 @@ from numbers import Integral, Real
 import numpy as np
 
 from plants.errors import ModelError
-from plants.units import show, speeds_to_si, to_si
+from plants.units import show, speed_to_si, speeds_to_si, to_si
 
 #: Real parts above this (1/s) count as unstable; a neutral pole at 0 (e.g. an RIW truck
 #: with no gravitational stiffness drifting laterally) is not.
@@ -26,7 +30,7 @@ class GridSizeError(ModelError):
 
 
 #: Caps on the size of one computation (points).  Raise one for a session with
-#: ``workbench.guards.LIMITS[key] = n``, or from the shell (command line included) with
+#: ``plants.validation.LIMITS[key] = n``, or from the shell (command line included) with
 #: the environment variable ``RAILWB_LIMIT_<KEY>``, e.g. ``RAILWB_LIMIT_SPEED_GRID=1000000``.
 LIMITS = {
     "speed_grid": 200_000,          # critical speeds: (V_max − V_min)/grid_step + 1
@@ -58,7 +62,7 @@ def check_size(what: str, size: int, key: str) -> None:
         raise GridSizeError(
             f"{what}: {int(size):,} points exceeds the limit of {cap:,} ('{key}'); use a coarser "
             f"grid, or raise the limit with RAILWB_LIMIT_{key.upper()}=N (environment) or "
-            f"workbench.guards.LIMITS['{key}'] = N")
+            f"plants.validation.LIMITS['{key}'] = N")
 
 
 def speeds(values, name: str = "speeds") -> np.ndarray:
@@ -211,3 +215,77 @@ def parse_positive(text) -> float | None:
     except (TypeError, ValueError):
         return None
     return v if math.isfinite(v) and v > 0 else None
+
+
+def error_text(exc) -> str:
+    """One line saying what a solver's exception says: its message with the line breaks
+    and runs of spaces collapsed (SLICOT's messages start with a newline, so their first
+    line is empty), or its type and error code (``info``) when it says nothing."""
+    msg = " ".join(str(exc).split())
+    if not msg:
+        info = getattr(exc, "info", None)
+        msg = "no message" + ("" if info is None else f", SLICOT info = {info}")
+    return f"{type(exc).__name__}: {msg}"
+
+
+def number(value, name, *, unit="", lo=None, hi=None, lo_open=True, hi_open=True, allow_none=False):
+    """``value`` as a finite float within (lo, hi) (open or closed ends); a string with a
+    unit is converted to ``unit`` (SI)."""
+    if value is None and allow_none:
+        return None
+    if isinstance(value, str) and unit:
+        value = to_si(value, unit, name)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ModelError(f"{name} = {value!r}: expected a number{f' ({unit})' if unit else ''}")
+    v = float(value)
+    bad = not math.isfinite(v)
+    if lo is not None:
+        bad |= v <= lo if lo_open else v < lo
+    if hi is not None:
+        bad |= v >= hi if hi_open else v > hi
+    if bad:
+        rng = (f"{'(' if lo_open else '['}{'-inf' if lo is None else f'{lo:g}'}, "
+               f"{'inf' if hi is None else f'{hi:g}'}{')' if hi_open else ']'}")
+        raise ModelError(f"{name} = {value!r}: expected a finite number in {rng}{f' {unit}' if unit else ''}")
+    return v
+
+
+def whole(value, name, lo=1):
+    """A whole number ≥ ``lo``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < lo:
+        raise ModelError(f"{name} = {value!r}: expected a whole number ≥ {lo}")
+    return int(value)
+
+
+def flag(value, name):
+    if not isinstance(value, (bool, np.bool_)):
+        raise ModelError(f"{name} = {value!r}: expected True or False")
+    return bool(value)
+
+
+def names(value, name):
+    """A non-empty list of distinct strings (a bare string is refused, not iterated)."""
+    if isinstance(value, str) or not hasattr(value, "__iter__"):
+        raise ModelError(f"{name} = {value!r}: expected a list of names, e.g. [{value!r}]"
+                         if isinstance(value, str) else f"{name} = {value!r}: expected a list of names")
+    out = list(value)
+    if not out or not all(isinstance(x, str) for x in out) or len(set(out)) != len(out):
+        raise ModelError(f"{name} = {value!r}: expected distinct names (text), at least one")
+    return out
+
+
+def speed_pair(value, name):
+    """(low, high) in m/s with 0 < low < high."""
+    if isinstance(value, str) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ModelError(f"{name} = {value!r}: expected (low, high), e.g. ('20 ft/s', '600 ft/s')")
+    lo, hi = (speed_to_si(v, f"{name}[{i}]") for i, v in enumerate(value))
+    if not 0 < lo < hi:
+        raise ModelError(f"{name} = {value!r}: expected 0 < low < high")
+    return lo, hi
+
+
+def speed_list(value, name):
+    """A non-empty list of speeds in m/s (a bare string is refused: give a list)."""
+    if isinstance(value, str) or not hasattr(value, "__len__") or len(value) == 0:
+        raise ModelError(f"{name} = {value!r}: expected a non-empty list of speeds, e.g. ['100 mph']")
+    return [speed_to_si(v, f"{name}[{i}]") for i, v in enumerate(value)]
