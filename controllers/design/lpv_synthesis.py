@@ -38,6 +38,7 @@ from plants import ModelError
 from plants.realization import first_order
 
 from plants import validation
+from plants.numerics.balancing import balance_system
 from controllers.design import signals
 from controllers.design.problem import wd_design_filter
 from controllers.design.result import Design
@@ -229,15 +230,12 @@ class ScaledLMIData:
 
 def scale_for_lmis(A_v, B1_v, B2, C1, C2, D11, D12, D21) -> ScaledLMIData:
     """The scalings of :class:`ScaledLMIData` of the (wash-out augmented) vertex plants."""
-    from slycot import tb01id
     u_ref = 1.0 / np.abs(D12).max(axis=0)
     y_ref = np.abs(D21).max(axis=1)
     Asum = np.abs(A_v[0]) + np.abs(A_v[1])
     Bst = np.hstack([np.abs(B1_v[0]) + np.abs(B1_v[1]), B2 * u_ref[None, :]])
     Cst = np.vstack([C1, C2 / y_ref[:, None]])
-    _, _, _, _, sc = tb01id(Asum.shape[0], Bst.shape[1], Cst.shape[0], 0.0, Asum.copy(), Bst.copy(), Cst.copy(),
-                            job="A")
-    sc = np.asarray(sc, float)
+    sc = balance_system(Asum, Bst, Cst)[3]
     w0 = 2.0 ** round(math.log2(max(np.abs(np.linalg.eigvals(A / sc[:, None] * sc[None, :])).max() for A in A_v)))
     r = math.sqrt(w0)
     As = [A * (1 / sc)[:, None] * sc[None, :] / w0 for A in A_v]
@@ -305,7 +303,7 @@ class LPVProblem:
         if carbody not in ("lmo", "rpb"):
             raise ModelError(f"carbody = {carbody!r}: expected 'lmo' or 'rpb'")
         sens = _sensor_names(carbody, sensors)
-        noise_asd = validation.noise_levels(sens, noise)
+        noise_asd = signals.noise_levels(sens, noise)
         washout_hz = validation.number(washout_hz, "washout_hz", unit="Hz", lo=0, hi=1.0, allow_none=True)
         gamma_start = validation.number(gamma_start, "gamma_start", lo=0)
         gamma_tol = validation.number(gamma_tol, "gamma_tol", lo=0, hi=1)
