@@ -62,7 +62,8 @@ _EXPORTS = {
     'robustness': 'workbench.certificates.robustness',
     'ClosedLoop': 'workbench.closedloop',
     'closed_loop': 'workbench.closedloop',
-    'as_model': 'workbench.family',
+    'model_at': 'workbench.closedloop',
+    'as_model': 'workbench.closedloop',
 }
 
 __all__ = sorted(_EXPORTS)
@@ -78,6 +79,7 @@ register_moved({
     "workbench.report": "workbench.app.report",
     "workbench.cli": "workbench.app.cli",
     "workbench.guards": "plants.validation",
+    "workbench.family": "workbench.closedloop",
     "workbench.cli_support": "workbench.app.cli_support",
     "workbench.cli_designs": "workbench.app.cli_designs",
     **{f"workbench.{m}": f"workbench.analysis.{m}" for m in (

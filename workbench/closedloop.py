@@ -1,4 +1,5 @@
-"""The closed loop: a vehicle family and one controller, validated once.
+"""The closed loop: a vehicle family and one controller, validated once; and the family
+itself (:func:`as_model`: the arguments of ``plants.build`` without the speed).
 
 Every analysis of a controlled vehicle — score, certify, robustness, stability maps,
 margins, steady curving — takes a :class:`ClosedLoop` (:func:`closed_loop` builds one from
@@ -24,14 +25,64 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+import plants
 from controllers.protocol import Controller, controller as as_controller_object
 from plants import ModelError, SecondOrderModel
 from plants.control_law import GAIN_NAMES, gain_vector
+from plants.feedback import close
 from plants.realization import system_matrix
 
-from workbench.family import as_model
+__all__ = ["ClosedLoop", "as_model", "closed_loop", "frozen_family", "model_at", "state_names"]
 
-__all__ = ["ClosedLoop", "closed_loop", "frozen_family", "state_names"]
+_KEYS = ("params", "carbody", "truck", "yaw_secondary", "gains", "controller")
+_SWEEP_KEYS = ("eps",)
+
+
+def as_model(family) -> SecondOrderModel:
+    """Return the speed-independent model of ``family``.
+
+    ``family`` is a :class:`plants.SecondOrderModel`, a :class:`plants.Plant`
+    (its speed is ignored) or a mapping with ``params`` and optionally
+    ``carbody``, ``truck``, ``yaw_secondary`` and ``gains`` (as for
+    :func:`plants.build`), and ``eps`` = (ε1, ε2, ε3): relative-steering gains
+    (Eqs. 7.1.4–7.1.6) *added to* ``gains`` (so a family with, say, D7/D8 keeps them
+    when ε is swept), and optionally ``controller``: a linear controller with named
+    sensor inputs and actuator outputs (a ``control.StateSpace``, a
+    :class:`controllers.Design`, anything :func:`controllers.as_controller` takes), closed
+    around the model by :func:`plants.feedback.close`.  Unknown keys are errors.
+    """
+    if isinstance(family, SecondOrderModel):
+        return family
+    if isinstance(family, ClosedLoop):
+        if family.scheduled:
+            raise ModelError("this closed loop's controller is scheduled on the speed: take loop.model(speed) "
+                             "(or give the analysis the speed it needs)")
+        return family.model()
+    if isinstance(family, plants.Plant):
+        return family.model
+    if isinstance(family, Mapping):
+        unknown = sorted(set(family) - set(_KEYS) - set(_SWEEP_KEYS))
+        if unknown:
+            raise ModelError(f"family: unknown key(s) {unknown}; expected some of {list(_KEYS)} "
+                             "(speed is not part of a family)")
+        if "params" not in family:
+            raise ModelError("family: missing key 'params'")
+        fam = dict(family)
+        if "eps" in fam:
+            from controllers import relative_steering
+            steer = relative_steering(fam["params"], fam.pop("eps"))
+            base = fam.get("gains")
+            fam["gains"] = steer if base is None else dict(zip(GAIN_NAMES, steer.vector + gain_vector(base)))
+        controller = fam.pop("controller", None)
+        model = plants.assemble(**fam)
+        if controller is None:
+            return model
+        from controllers import as_controller
+        K = as_controller(controller)
+        return close(model, K.A, K.B, K.C, K.D, K.input_labels, K.output_labels, name=K.name,
+                     state_names=[f"{K.name}_{x}" for x in K.state_labels])
+    raise ModelError(f"family: expected a mapping of plants.build arguments, a Plant or a "
+                     f"SecondOrderModel, got {type(family).__name__}")
 
 
 def frozen_family(family) -> dict:
@@ -151,6 +202,14 @@ class ClosedLoop:
         """Names of the closed loop's first-order states (block order of the matrices)."""
         return state_names(self.model(speed if speed is not None or not self.scheduled
                                       else self.speed_range_m_s[1]))
+
+
+def model_at(family, speed=None) -> SecondOrderModel:
+    """The closed second-order model of ``family`` (anything :func:`closed_loop` takes) at
+    ``speed`` (m/s; needed only for a scheduled controller)."""
+    if isinstance(family, SecondOrderModel):
+        return family
+    return closed_loop(family).model(speed)
 
 
 def closed_loop(family, controller=None) -> ClosedLoop:

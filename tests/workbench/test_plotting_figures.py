@@ -10,7 +10,7 @@ import pytest
 from workbench import root_locus, spectral_abscissa, steady_curving
 from workbench.app import plotting
 from workbench.app.report.render import hunting_branches
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from conftest import FT, MPH
 
 

@@ -265,3 +265,26 @@ def test_thesis_law_file_carries_its_vehicle(tmp_path, baseline, ext):
     K2 = load_controller(save_controller(tmp_path / f"law{ext}", K, params_si=params))
     assert K2.meta["params_si"] == pytest.approx(params, rel=0, abs=0)
     assert baseline.replace(**K2.meta["params_si"]) == p
+
+
+def test_analyses_take_a_closed_loop_with_a_scheduled_controller(baseline):
+    """Margins and steady curving accept the ClosedLoop itself: a scheduled controller is
+    taken at the speed asked for, so the numbers equal those of the closed model built at
+    that speed by hand (the controller's matrices at V closed around the vehicle)."""
+    import control as ct
+
+    from controllers import ScheduledController
+    k = controllers.steering_scale(baseline)
+    K1 = ct.ss([[-80.0]], [[80.0]], [[-0.2 * k]], [[0.0]], inputs=["dy_rel"], outputs=["T_bc"], name="s")
+    K2 = ct.ss([[-120.0]], [[120.0]], [[-0.1 * k]], [[0.0]], inputs=["dy_rel"], outputs=["T_bc"], name="s")
+    S = ScheduledController([(1 / 80.0, K1), (1 / 20.0, K2)])
+    fam = dict(params=baseline, carbody="lmo")
+    loop = workbench.closed_loop(fam, S)
+    for V in (30.0, 60.0):
+        by_hand = workbench.as_model(dict(fam, controller=S(V)))
+        got, want = workbench.loop_margins(loop, V, "T_bc"), workbench.loop_margins(by_hand, V, "T_bc")
+        assert got.to_dict() == want.to_dict()
+        c = workbench.steady_curving(loop, [V]).yR[""]
+        assert c == pytest.approx(workbench.steady_curving(by_hand, [V]).yR[""], rel=0, abs=0)
+    both = workbench.steady_curving(loop, [30.0, 60.0]).yR[""]
+    assert both[0] != both[1]                       # the schedule really differs between the speeds

@@ -9,7 +9,7 @@ import numpy as np
 from plants import ModelError
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import closed_loop
 
 
 def closed_form_lmo(params, speed, truck="rc", D1=0.0, D7=0.0):
@@ -137,9 +137,15 @@ def steady_curving(family, speeds) -> SteadyCurving:
     relative-sensing controller, also by the closed form of Eqs. 10.2.18–10.2.20.
 
     Only relative-sensing controllers admit steady curving (§10.1): absolute gains
-    (D13, D16) are rejected.
+    (D13, D16) are rejected.  A speed-scheduled controller is taken at each speed.
     """
-    model = as_model(family)
+    loop = closed_loop(family)
+    if loop.scheduled:
+        V = validation.speeds(speeds)
+        parts = [steady_curving(loop.model(v), [v]) for v in V]
+        cat = lambda key: {s: np.concatenate([getattr(c, key)[s] for c in parts]) for s in parts[0].trucks}
+        return SteadyCurving(V, parts[0].trucks, cat("yR"), cat("phiR"), cat("y_max_R"), None)
+    model = loop.model()
     g = model.config.get("gains", {})
     bad = [k for k in ("D13", "D16") if g.get(k, 0.0) != 0.0]
     if bad or g.get("D1", 0.0) != g.get("D2", 0.0) or g.get("D7", 0.0) != g.get("D8", 0.0) and \

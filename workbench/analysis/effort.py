@@ -7,7 +7,7 @@ import numpy as np
 
 from plants.frequency import output_response, solve
 
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.response import pole_patch
 from workbench.analysis.ride import DEFAULT_ROUGHNESS, rail_psd
 

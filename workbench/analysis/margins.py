@@ -22,7 +22,7 @@ from plants.numerics.stability_margins import (  # noqa: F401
 from plants.realization import first_order, system_matrix
 from plants.units import speed_to_si
 
-from workbench.family import as_model
+from workbench.closedloop import model_at
 
 
 def loop_statespace(model, speed, b, rows, *, input, output, name, sign=1.0):
@@ -50,8 +50,8 @@ def fed_actuators(model) -> list:
 def broken_loops(family, speed, actuators=None):
     """The return-ratio matrix L(s) with the feedback broken at every actuator in
     ``actuators`` at once (default: all fed ones); closed loop det(I + L) = 0."""
-    model = as_model(family)
     speed = _speed(speed)
+    model = model_at(family, speed)
     acts = fed_actuators(model) if actuators is None else list(actuators)
     if not acts:
         raise ModelError("no feedback reaches any actuator (passive vehicle)")
@@ -80,8 +80,8 @@ def broken_loop(family, speed, actuator: str = "T_bc"):
     closed loop is 1 + L = 0).  Returns ``(L, open_model)`` with L a ``control.StateSpace``
     and ``open_model`` the vehicle with that loop open.
     """
-    model = as_model(family)
     speed = _speed(speed)
+    model = model_at(family, speed)
     U = feedback_at(model, actuator)
     if not any(np.any(u) for u in U):
         raise ModelError(f"no feedback reaches {actuator!r} (all its gains are zero)")
@@ -110,8 +110,9 @@ def loop_margins(family, speed, actuator: str = "T_bc", *, omega=None) -> LoopMa
     come from the eigenvalues of the closed-loop model itself; an unstable closed loop
     has no margins."""
     speed = _speed(speed)
-    L, _ = broken_loop(family, speed, actuator)
-    poles = np.linalg.eigvals(system_matrix(as_model(family), speed))
+    model = model_at(family, speed)
+    L, _ = broken_loop(model, speed, actuator)
+    poles = np.linalg.eigvals(system_matrix(model, speed))
     return siso_margins(L, actuator=actuator, speed_m_s=speed, closed_poles=poles, omega=omega)
 
 
@@ -140,7 +141,7 @@ def multiloop_disk_margin(family, speed, actuators=None, *, omega=None) -> Multi
     """Multi-loop (simultaneous) balanced disk margin at the plant inputs ``actuators``
     (μ upper bound by diagonal scaling, :func:`plants.numerics.stability_margins.multiloop_alpha`)."""
     speed = _speed(speed)
-    model = as_model(family)
+    model = model_at(family, speed)
     L = broken_loops(model, speed, actuators)
     acts = tuple(a.removeprefix("-").removesuffix("_return") for a in L.output_labels)
     poles = np.linalg.eigvals(system_matrix(model, speed))

@@ -8,7 +8,7 @@ import numpy as np
 from plants.realization import system_matrix
 from plants.units import speed_to_si
 
-from workbench.family import as_model
+from workbench.closedloop import as_model
 
 PRIMARY = "primary hunting"
 SECONDARY = "secondary hunting"

@@ -9,7 +9,7 @@ from plants.frequency import output_response, solve
 from plants.model import Output
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.response import CHUNK_POINTS, pole_patch
 from workbench.analysis.ride import DEFAULT_ROUGHNESS, rail_psd, roughness_m
 from workbench.analysis.stability import stability_status

@@ -15,7 +15,7 @@ from plants.presets import ROUGHNESS_A
 from plants.units import G_ACCEL, speed_to_si, to_si
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.response import output_rows, pole_patch, rail_response
 from workbench.analysis.stability import stability_status
 from workbench.analysis.weighting import (

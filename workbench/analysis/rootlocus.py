@@ -12,7 +12,7 @@ from plants.realization import system_matrix
 from plants.units import speed_to_si
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.margins import loop_statespace
 from workbench.analysis.modes import energy_split, label_from_split
 from workbench.analysis.sweep import stack_models

@@ -13,7 +13,7 @@ from plants.units import FT, MPH, speed_to_si
 
 from plants import validation
 from workbench.closedloop import closed_loop
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from plants.validation import UNSTABLE_TOL
 from workbench.analysis.modes import Mode, modes
 

@@ -9,7 +9,7 @@ from plants import ModelError
 from plants.units import INCH, MPH
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.margins import loop_margins
 from workbench.analysis.power import control_power
 from workbench.analysis.ride import acceleration_psd, ride_indices

@@ -26,7 +26,7 @@ from plants.control_law import GAIN_NAMES
 from plants.params import field_names
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import as_model
 
 EPS = ("eps1", "eps2", "eps3")
 

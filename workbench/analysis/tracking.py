@@ -10,7 +10,7 @@ from plants import ModelError
 from plants.units import INCH
 
 from plants import validation
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.response import output_rows, pole_patch, rail_response
 from workbench.analysis.ride import DEFAULT_ROUGHNESS, roughness_m
 from workbench.analysis.stability import stability_status

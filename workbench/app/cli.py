@@ -34,7 +34,7 @@ def cmd_report(args):
 
 
 def cmd_stability(args):
-    from workbench.family import as_model
+    from workbench.closedloop import as_model
     from workbench.analysis.modes import modes
     from workbench.analysis.stability import critical_speeds
     study = _study(args)
@@ -63,7 +63,7 @@ def cmd_stability(args):
 def cmd_asd(args):
     from plants import ModelError
 
-    from workbench.family import as_model
+    from workbench.closedloop import as_model
     from workbench.analysis.response import output_rows
     from workbench.analysis.ride import acceleration_psd, ride_indices
     study = _study(args)
@@ -161,7 +161,7 @@ def cmd_sweep(args):
 
 
 def cmd_margins(args):
-    from workbench.family import as_model
+    from workbench.closedloop import as_model
     from workbench.analysis.margins import loop_margins
     study = _study(args)
     data, lines = [], []

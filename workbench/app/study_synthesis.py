@@ -206,7 +206,7 @@ def _check_file(path, K, family, own_vehicle):
     from controllers.design import signals
     from plants.params import VehicleParams
 
-    from workbench.family import as_model
+    from workbench.closedloop import as_model
     meta = getattr(K, "meta", {})
     for key, at in (("carbody", "models[].carbody"), ("truck", "models[].truck"),
                     ("yaw_secondary", "models[].yaw_secondary")):

@@ -38,7 +38,7 @@ from workbench.certificates.affine import (
     speed_interval,
 )
 from workbench.closedloop import closed_loop
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.scorecard import damping_ratios
 
 #: Relative margin every re-check must exceed.  Forming AᵀP + PA in float64 errs by at most

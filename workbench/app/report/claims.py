@@ -15,7 +15,7 @@ import plants
 from plants.units import FT, INCH, MPH
 
 from workbench.analysis.curving import closed_form_lmo, steady_curving
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.power import control_power
 from workbench.analysis.ride import acceleration_psd
 from workbench.analysis.stability import critical_speeds, spectral_abscissa

@@ -17,7 +17,7 @@ from plants.units import FT, INCH, MPH
 
 from workbench.app import plotting
 from workbench.analysis.curving import steady_curving
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.maps import stability_map
 from workbench.analysis.margins import broken_loop, siso_response
 from workbench.analysis.modes import modes

@@ -9,7 +9,7 @@ import plants
 
 from workbench.app import plotting
 from workbench.analysis.curving import closed_form_lmo
-from workbench.family import as_model
+from workbench.closedloop import as_model
 from workbench.analysis.maps import stability_map
 from workbench.analysis.modes import modes
 from workbench.analysis.power import control_power
