@@ -90,11 +90,12 @@ def _strict(text):
 @pytest.mark.parametrize("body,key,words", [
     ('[[controllers]]\ntype = "h2"\n[[controllers]]\ntype = "h2"\nweights = { ride = 10.0 }\n',
      "controllers[1]", "same name as design 'RC-LMO, H2 (100 mph)' (models[0] × controllers[0])"),
-    ('[[controllers]]\ntype = "loop_shaping"\nname = "x/y"\n[[controllers]]\ntype = "loop_shaping"\nname = "x y"\n',
+    ('[[controllers]]\ntype = "h2"\nname = "x/y"\n[[controllers]]\ntype = "h2"\nname = "x y"\n',
      "controllers[1]", "same file name 'rc-lmo-x-y' as design 'RC-LMO, x/y'"),
 ])
 def test_two_designs_with_one_file_name_are_refused(tmp_path, capsys, body, key, words):
-    """Two designs that map to one file name would overwrite each other (-o wrote 2 of 3)."""
+    """Two designs that map to one file name would overwrite each other (-o wrote 2 of 3).
+    (H2 designs: on the LMO a tenth of a second each; loop shaping takes seconds.)"""
     code, _, err = _run(tmp_path, body, ["-o", str(tmp_path / "out")], capsys=capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1
     assert key in err and words in err
@@ -113,7 +114,7 @@ def test_design_output_goes_through_a_temporary_directory(tmp_path, capsys, monk
             raise OSError("disk full")
         return real(study, out)
     monkeypatch.setattr(saved, "controller_files", failing)
-    body = '[[controllers]]\ntype = "loop_shaping"\n[[controllers]]\ntype = "loop_shaping"\ncrossover_hz = 1.5\n'
+    body = '[[controllers]]\ntype = "h2"\n[[controllers]]\ntype = "h2"\nweights = { ride = 10.0 }\nname = "ride"\n'
     code, _, err = _run(tmp_path, body, ["-o", str(tmp_path / "out")], capsys=capsys)
     assert code == 2 and "disk full" in err
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == []
