@@ -30,11 +30,34 @@ sections = ["stability", "comparison"]
 """
 
 
-@pytest.fixture(scope="module")
-def default_report(tmp_path_factory):
-    """The README's main job: railwb report on the embedded default study (written once)."""
-    out = tmp_path_factory.mktemp("default") / "report"
-    assert main(["report", "-o", str(out), "--no-progress"]) == 0
+def _thesis_laws_study(directory):
+    """examples/default_study.toml without its designed (LQG, H2) controllers, written to
+    ``directory``: its ten thesis-law designs (passive, relative steering, passive
+    asymmetric on its four vehicles), all its sections and speeds; reading it designs nothing."""
+    text = (EXAMPLES / "default_study.toml").read_text()
+    head, *tables = text.split("[[controllers]]\n")
+    kept = [t for t in tables if not re.match(r'type = "(lqg|h2)"\n', t)]
+    assert len(kept) == 4 and len(tables) == 6
+    path = directory / "thesis_laws.toml"
+    path.write_text(head + "".join("[[controllers]]\n" + t for t in kept))
+    designs = load_study(path).designs
+    assert len(designs) == 10 and all(d.synthesis is None for d in designs)
+    return path
+
+
+@pytest.fixture(scope="module", params=["thesis laws", pytest.param("default", marks=pytest.mark.slow)])
+def default_report(request, tmp_path_factory):
+    """The README's main job: railwb report on the embedded default study (written once;
+    -m slow), and by default the same report without its four designed controllers (the
+    study's ten thesis laws), which every check below reads the same way at a third less
+    time: the designs it names, the thesis numbers, the unstable RPB rows and the bold best
+    values are all the thesis laws'.  (A generated report's designed controllers are in
+    tests/cli/test_report_tables.py's small study; the committed design report's in
+    tests/cli/test_designs_report.py.)"""
+    d = tmp_path_factory.mktemp("default")
+    study = [] if request.param == "default" else [str(_thesis_laws_study(d))]
+    out = d / "report"
+    assert main(["report", *study, "-o", str(out), "--no-progress"]) == 0
     return out
 
 
@@ -239,13 +262,23 @@ def test_interrupted_write_leaves_nothing(tmp_path, tiny, monkeypatch, capsys):
     assert sorted(os.listdir(tmp_path)) == ["tiny.toml"]
 
 
+@pytest.fixture(scope="module")
+def undesigned_default_study(tmp_path_factory):
+    """The signal tests' study: all the default study's sections on its four vehicles, so the
+    report takes long to draw, but no designed controller, so it starts at once (the
+    embedded default study designs four controllers first)."""
+    return _thesis_laws_study(tmp_path_factory.mktemp("signals"))
+
+
 @pytest.mark.parametrize("sig,status,words", [(signal.SIGTERM, 143, "terminated (SIGTERM)"),
                                                (signal.SIGINT, 130, "interrupted (SIGINT)")])
-def test_signal_during_a_report_ends_with_one_line_and_leaves_nothing(tmp_path, sig, status, words):
+def test_signal_during_a_report_ends_with_one_line_and_leaves_nothing(tmp_path, undesigned_default_study, sig,
+                                                                       status, words):
     """A real process: the signal arrives while the report is being computed (its
     temporary directory exists); the run ends with one line, status 128 + signal, and
     neither the report nor the temporary directory is left."""
-    proc = subprocess.Popen([sys.executable, "-m", "workbench", "report", "-o", "out", "--no-progress"],
+    proc = subprocess.Popen([sys.executable, "-m", "workbench", "report", str(undesigned_default_study), "-o", "out",
+                             "--no-progress"],
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 60
     while not list(tmp_path.glob(".out.tmp-*")) and time.monotonic() < deadline and proc.poll() is None:
