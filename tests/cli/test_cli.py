@@ -12,7 +12,7 @@ import plants
 import workbench
 from workbench.app.cli import main
 from workbench.app.study import DEFAULT_STUDY, StudyError, load_study
-from conftest import FT, MPH
+from conftest import FT, MPH, SLOW_EXAMPLES
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 G = 9.80665                       # m/s², standard gravity (typed here)
@@ -232,17 +232,12 @@ def test_ctrl_c_and_warnings_are_one_line(capsys, monkeypatch, tmp_path):
     assert err.startswith(f"railwb: warning: {p}: vehicle: K_b = 1e+12 N*m is outside rail practice")
 
 
-#: Example studies whose loading synthesises whole-range designs (minutes): loaded by the
-#: slow test below; their committed report is checked by tests/cli/test_designs_report.py.
-SLOW_EXAMPLES = ("design_study.toml",)
-
-
-def test_example_studies_parse():
-    for path in EXAMPLES.glob("*.toml"):
-        if path.name in SLOW_EXAMPLES:
-            continue
-        study = load_study(path)
-        assert study.designs
+def test_example_studies_parse(example_studies):
+    """Every example study but the SLOW_EXAMPLES (conftest.py: loaded by the slow test below)
+    reads from its file and has designs (the files are read once, by the session fixture)."""
+    assert set(example_studies) == {p.name for p in EXAMPLES.glob("*.toml")} - set(SLOW_EXAMPLES)
+    for name, study in example_studies.items():
+        assert study.designs, name
 
 
 @pytest.mark.slow

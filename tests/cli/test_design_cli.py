@@ -25,14 +25,30 @@ name = "whole-range fixed"
 
 
 @pytest.fixture(scope="module")
-def result(tmp_path_factory):
+def result(tmp_path_factory, baseline, fixed_lmo):
+    """railwb design on STUDY.  Its 'fixed' table is fixed_structured(thesis_baseline, "lmo",
+    "rc", "parallel") with no option: that exact call returns the session's fixed_lmo (the
+    same deterministic design, not made twice); any other call designs afresh."""
     d = tmp_path_factory.mktemp("design")
     (d / "s.toml").write_text(STUDY)
     import contextlib
     import io
+
+    import controllers.design as dz
+    real = dz.fixed_structured
+    calls = []
+
+    def shared(params, carbody="rpb", truck="rc", yaw_secondary="parallel", **opts):
+        calls.append((carbody, truck, yaw_secondary, opts))
+        if params == baseline and (carbody, truck, yaw_secondary) == ("lmo", "rc", "parallel") and not opts:
+            return fixed_lmo
+        return real(params, carbody, truck, yaw_secondary, **opts)
+
     buf = io.StringIO()
-    with contextlib.redirect_stdout(buf):
+    with pytest.MonkeyPatch.context() as mp, contextlib.redirect_stdout(buf):
+        mp.setattr(dz, "fixed_structured", shared)
         code = main(["design", str(d / "s.toml"), "--json", "-o", str(d / "out")])
+    assert calls == [("lmo", "rc", "parallel", {})]
     return code, json.loads(buf.getvalue()), d / "out"
 
 

@@ -16,9 +16,7 @@ from workbench.certificates.synthesis import synthesis_certificate
 from workbench.closedloop import closed_loop
 
 
-@pytest.fixture(scope="module")
-def fixed_lmo(baseline):
-    return fixed_structured(baseline, "lmo")
+# fixed_lmo: fixed_structured(baseline, "lmo"), the session fixture of tests/conftest.py
 
 
 @pytest.fixture(scope="module")

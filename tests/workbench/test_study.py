@@ -1,7 +1,6 @@
 """Study files: every error names the file and the key path, designs are what the file
 says (never silently none or one), values may carry units, warnings name the key too."""
 import re
-from pathlib import Path
 
 import pytest
 
@@ -9,7 +8,6 @@ import plants
 from plants import PlausibilityWarning
 from workbench.app.study import StudyError, load_study
 
-EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 S = 14.593902937206364 * 0.0254**2          # 1 slug·in² in kg·m², typed here
 
 
@@ -86,9 +84,10 @@ def test_gain_values_with_units_and_default_designs(tmp_path):
     assert g["D1"] == 1e6 and g["D3"] == 2000.0 and study.designs[0].name == "RC-LMO, gains D1=1e+06, D3=2000"
 
 
-def test_trucks_limit_where_a_controller_applies():
-    """The default study: 6 controllers on 2 RC models, only 'none' on the 2 RIW models."""
-    names = [d.name for d in load_study(EXAMPLES / "default_study.toml").designs]
+def test_trucks_limit_where_a_controller_applies(example_studies):
+    """The default study: 6 controllers on 2 RC models, only 'none' on the 2 RIW models
+    (examples/default_study.toml, read from the file once per session by the fixture)."""
+    names = [d.name for d in example_studies["default_study.toml"].designs]
     assert len(names) == 14 and "RIW-LMO, passive" in names
     assert not [n for n in names if n.startswith("RIW") and "passive" not in n]
 
