@@ -139,7 +139,8 @@ def test_design_output_goes_through_a_temporary_directory(tmp_path, capsys, monk
 def test_lone_vertex_file_is_refused_and_the_pair_scores_like_the_scheduled_law(tmp_path, capsys):
     """A vertex of the scheduled RPB law scored alone is another (unstable) controller; the
     two vertex files are one scheduled controller, whose scorecard at 100 mph is the
-    committed report's 'RC-RPB, whole-range scheduled' row (a_w 0.2099, TE 0.07632 in, 0.915 hp)."""
+    committed report's 'RC-RPB, whole-range scheduled' row (numbers.json, written from the
+    synthesis itself, not from the files: TE and control power to 1e-9)."""
     from workbench.app.study import load_study
     for k in (1, 2):
         shutil.copy(SAVED / f"whole-range-scheduled-rpb-vertex{k}.mat", tmp_path)
@@ -154,8 +155,11 @@ def test_lone_vertex_file_is_refused_and_the_pair_scores_like_the_scheduled_law(
     from workbench.analysis.scorecard import score
     row = score(d.family, speeds=["100 mph"], speed_range=("10 ft/s", "600 ft/s"), margins=False).rows[0]
     assert row["stable"]
-    assert max(row["rms_te_m"].values()) / 0.0254 == pytest.approx(0.07632, abs=5e-5)
-    assert row["control_power_hp"] == pytest.approx(0.915, abs=5e-4)
+    committed = {d["name"]: d for d in json.loads((SAVED.parent / "numbers.json").read_text())}
+    want = committed["RC-RPB, whole-range scheduled"]["speeds"][0]
+    assert want["speed_mph"] == pytest.approx(100.0)
+    assert row["rms_te_m"] == pytest.approx(want["rms_te_m"], rel=1e-9)
+    assert row["control_power_hp"] == pytest.approx(want["control_power_hp"], rel=1e-9)
 
 
 def test_thesis_law_file_is_scored_on_its_own_vehicle(tmp_path, capsys):
