@@ -19,9 +19,32 @@ from workbench.closedloop import closed_loop
 # fixed_lmo: fixed_structured(baseline, "lmo"), the session fixture of tests/conftest.py
 
 
+SCHED = dict(speed_range=("20 ft/s", "600 ft/s"), gamma_tol=0.5)
+
+
 @pytest.fixture(scope="module")
-def sched_lmo(baseline):
-    return scheduled(baseline, "lmo", speed_range=("20 ft/s", "600 ft/s"), gamma_tol=0.5)
+def sched_run(baseline):
+    """The LMO scheduled synthesis, and the LMI solution its γ search found (recorded, so a
+    test that needs the same solution for another output trim need not search again)."""
+    import importlib
+    lpv = importlib.import_module("controllers.design.lpv_synthesis")
+    real, found = lpv._gamma_search, []
+
+    def record(problem):
+        found.append((problem, real(problem)))
+        return found[-1][1]
+
+    lpv._gamma_search = record
+    try:
+        design = scheduled(baseline, "lmo", **SCHED)
+    finally:
+        lpv._gamma_search = real
+    return design, found[0]
+
+
+@pytest.fixture(scope="module")
+def sched_lmo(sched_run):
+    return sched_run[0]
 
 
 def test_fixed_law_is_stable_and_certified_over_the_range(baseline, fixed_lmo):
@@ -79,11 +102,25 @@ def test_scheduled_design_save_writes_its_vehicle_and_vertices(tmp_path, sched_l
         assert (K.meta["carbody"], K.meta["truck"], K.meta["yaw_secondary"]) == ("lmo", "rc", "parallel")
 
 
-def test_trimmed_scheduled_controller_is_the_synthesised_one_scaled_and_certified_anew(baseline, sched_lmo):
-    """trim = 0.5: the same LMI solution (deterministic), vertex outputs halved (C, D × 0.5,
-    A and B equal to round-off); the synthesis's Lyapunov matrix is not claimed for it, and
+def test_trimmed_scheduled_controller_is_the_synthesised_one_scaled_and_certified_anew(baseline, sched_run,
+                                                                                         monkeypatch):
+    """trim = 0.5: the trim enters after the γ search (its problem data — every LMI input —
+    are those of the untrimmed problem, checked here), so the trimmed design reuses the
+    untrimmed search's LMI solution; its vertex outputs are halved (C, D × 0.5, A and B
+    equal to round-off); the synthesis's Lyapunov matrix is not claimed for it, and
     workbench.certify proves it over the schedule where an independent dense grid agrees."""
-    trimmed = scheduled(baseline, "lmo", speed_range=("20 ft/s", "600 ft/s"), gamma_tol=0.5, trim=0.5)
+    import importlib
+    lpv = importlib.import_module("controllers.design.lpv_synthesis")
+    sched_lmo, (problem, sol) = sched_run
+
+    def same_search(p):
+        for a, b in zip(p.scaled.lmi_args, problem.scaled.lmi_args):
+            assert all(np.array_equal(x, y) for x, y in zip(np.atleast_1d(a), np.atleast_1d(b))) \
+                if isinstance(a, (list, tuple)) else np.array_equal(a, b)
+        return sol
+
+    monkeypatch.setattr(lpv, "_gamma_search", same_search)
+    trimmed = scheduled(baseline, "lmo", **SCHED, trim=0.5)
     for Kt, K in zip(trimmed.controller.vertices, sched_lmo.controller.vertices):
         for m, k in (("A", 1.0), ("B", 1.0), ("C", 0.5), ("D", 0.5)):
             want = k * np.asarray(getattr(K, m))
