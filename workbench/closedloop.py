@@ -162,6 +162,20 @@ class ClosedLoop:
             raise ModelError("params: a closed model given as such has no parameters to change")
         return ClosedLoop(dict(self.family, params=self.family["params"].replace(**params)), self.controller)
 
+    def as_family(self) -> dict:
+        """The loop as a family mapping (``plants.build`` arguments with its fixed controller),
+        for the analyses that rebuild the vehicle per parameter value (stability maps, root
+        loci).  A scheduled controller has no single closed model and is refused."""
+        if isinstance(self.family, SecondOrderModel):
+            raise ModelError("a closed model given as such has no parameters to sweep; give the family mapping")
+        if self.scheduled:
+            raise ModelError("stability maps and root loci sweep one closed model per parameter value: take the "
+                             "scheduled controller at one speed (loop.controller.at(V)) and map that")
+        fam = dict(self.family)
+        if self.controller is not None:
+            fam["controller"] = self.controller.system
+        return fam
+
     def system_matrices(self, speeds) -> np.ndarray:
         """A(V) of the closed loop (1/s) at every speed (m/s), batched: one call for a fixed
         controller; for a scheduled one affine in θ = 1/V between its closed vertices inside

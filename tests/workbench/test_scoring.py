@@ -288,3 +288,24 @@ def test_analyses_take_a_closed_loop_with_a_scheduled_controller(baseline):
         assert c == pytest.approx(workbench.steady_curving(by_hand, [V]).yR[""], rel=0, abs=0)
     both = workbench.steady_curving(loop, [30.0, 60.0]).yR[""]
     assert both[0] != both[1]                       # the schedule really differs between the speeds
+
+
+def test_stability_maps_and_root_loci_take_a_closed_loop(baseline):
+    """A ClosedLoop with a fixed controller maps exactly like the family mapping holding that
+    controller (the same models per value); a scheduled one is refused with the reason."""
+    import control as ct
+
+    from controllers import ScheduledController
+    k = controllers.steering_scale(baseline)
+    K = ct.ss([[-80.0]], [[80.0]], [[-0.2 * k]], [[0.0]], inputs=["dy_rel"], outputs=["T_bc"], name="lag")
+    fam = dict(params=baseline, carbody="lmo")
+    values, speeds = np.linspace(0.5, 1.5, 5) * baseline.f, np.linspace(20.0, 80.0, 7)
+    a = workbench.stability_map(workbench.closed_loop(fam, K), "f", values, speeds)
+    b = workbench.stability_map(dict(fam, controller=K), "f", values, speeds)
+    assert np.array_equal(a.abscissa, b.abscissa)
+    ra = workbench.root_locus(workbench.closed_loop(fam, K), "f", values[:3], speed=40.0)
+    rb = workbench.root_locus(dict(fam, controller=K), "f", values[:3], speed=40.0)
+    assert np.array_equal(ra.poles, rb.poles)
+    S = ScheduledController([(1 / 80.0, K), (1 / 20.0, K)])
+    with pytest.raises(ValueError, match="take the scheduled controller at one speed"):
+        workbench.stability_map(workbench.closed_loop(fam, S), "f", values, speeds)

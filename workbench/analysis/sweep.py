@@ -26,13 +26,16 @@ from plants.control_law import GAIN_NAMES
 from plants.params import field_names
 
 from plants import validation
-from workbench.closedloop import as_model
+from workbench.closedloop import ClosedLoop, as_model
 
 EPS = ("eps1", "eps2", "eps3")
 
 
 def family_at(family: Mapping, param, value) -> Mapping:
-    """The family mapping with ``param`` set to ``value``."""
+    """The family mapping (or :class:`workbench.ClosedLoop` with a fixed controller) with
+    ``param`` set to ``value``."""
+    if isinstance(family, ClosedLoop):
+        family = family.as_family()
     if callable(param):
         fam = param(value)
         if not isinstance(fam, Mapping):
@@ -83,8 +86,10 @@ def stack_models(family, param, values) -> ModelStack:
     (the callers make them an ascending grid)."""
     values = validation.real_array(values, f"values of {getattr(param, '__name__', param)!r}")
     validation.check_size(f"values of {getattr(param, '__name__', param)!r}", values.size, "parameter_values")
+    if isinstance(family, ClosedLoop):
+        family = family.as_family()
     if not isinstance(family, Mapping):
-        raise ModelError("family: expected a mapping of plants.build arguments (without speed)")
+        raise ModelError("family: expected a mapping of plants.build arguments (without speed) or a ClosedLoop")
     build = lambda v: as_model(family_at(family, param, v))
     m0 = build(values[0])
     if values.size >= 3 and values[-1] != values[0]:
