@@ -67,12 +67,7 @@ def as_model(family) -> SecondOrderModel:
                              "(speed is not part of a family)")
         if "params" not in family:
             raise ModelError("family: missing key 'params'")
-        fam = dict(family)
-        if "eps" in fam:
-            from controllers import relative_steering
-            steer = relative_steering(fam["params"], fam.pop("eps"))
-            base = fam.get("gains")
-            fam["gains"] = steer if base is None else dict(zip(GAIN_NAMES, steer.vector + gain_vector(base)))
+        fam = frozen_family(family)
         controller = fam.pop("controller", None)
         model = plants.assemble(**fam)
         if controller is None:
