@@ -68,7 +68,6 @@ def scale(problem) -> ScaledPlant:
     B2, D12 = B2 * u_ref, D12 * u_ref
     C2, D21 = C2 / y_ref[:, None], D21 / y_ref[:, None]
     D22 = D22 * u_ref[None, :] / y_ref[:, None]
-    n = A.shape[0]
     B, C = np.hstack([B1, B2]), np.vstack([C1, C2])
     As, Bs, Cs, T = balance_system(A, B, C)
     nw, nz = B1.shape[1], C1.shape[0]
