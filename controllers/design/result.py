@@ -9,11 +9,12 @@ import control as ct
 #: What :meth:`Design.facts` says of a synthesis, per method: 'design_model' its H2 cost and
 #: ‖T_zw‖∞ re-computed on the design model, 'gamma' the H∞ γ of the solver against the
 #: re-computed norm, 'spec' the loop-shaping margin spec, 'targets' the tuning targets of a
-#: fixed whole-range law, 'lpv' the LPV γ and the numpy re-check of its vertex LMIs.  Every
+#: fixed whole-range law, 'lpv' the LPV γ and the numpy re-check of its vertex LMIs,
+#: 'pure_rolling' a steering law's steady curving against r₀h/α re-checked on the closed loop.  Every
 #: synthesis also says its solver, design speed, order reduction and note.
 FACTS = {"lqr": ("design_model",), "lqg": ("design_model",), "h2": ("design_model",),
          "hinf": ("design_model", "gamma"), "loop_shaping": ("spec",), "fixed": ("targets",),
-         "scheduled": ("lpv",)}
+         "scheduled": ("lpv",), "steering": ("pure_rolling",)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,8 +67,9 @@ class Design:
         from ..scheduled import ScheduledController
         # a synthesis has its design problem (an LPV one: its vertex controllers); a law read
         # from a file has neither, whatever method its file names
-        synthesised = self.problem is not None or (self.method == "scheduled"
-                                                   and isinstance(self.controller, ScheduledController))
+        synthesised = (self.problem is not None or (self.method == "scheduled"
+                                                    and isinstance(self.controller, ScheduledController))
+                       or (self.method == "steering" and "pure_rolling" in i))
         says = FACTS.get(self.method, ()) if synthesised else ()
         red = i.get("reduction") if synthesised else None          # any synthesis may be reduced
         this = f"this {self.controller.nstates}-state controller's" if red else "this controller's"
@@ -91,6 +93,10 @@ class Design:
             out.append(f"reduced {r['full_order']} → {r['order']} states (H2 {g(r['h2_full'])} → "
                        f"{g(r['h2_reduced'])}{inf}; {r.get('criteria', 'H2 cost within tolerance')} "
                        f"{r['tolerance']:g})")
+        if synthesised and i.get("washout_hz"):
+            out.append(f"sensor wash-out s/(s + ω) at {g(i['washout_hz'], 3)} Hz on every input (steady curving "
+                       "kept at the passive vehicle's): 'this controller's' H2 cost and ‖T_zw‖∞ above are the "
+                       "washed law's, the synthesis's γ and the reduction's norms the law's before it")
         if "spec" in says:
             out.append(f"{i['spec']}: {'met' if i['spec_met'] else 'NOT met'} (slack {g(i['spec_slack'], 3)} dB/deg)")
         if "targets" in says:
@@ -103,6 +109,13 @@ class Design:
                 out.append(f"implemented output trimmed × {i['trim']:g}: γ and the synthesis's Lyapunov matrix "
                            "are for the untrimmed law and are not claimed for this one (its certificate is "
                            "workbench.certify's)")
+        if "pure_rolling" in says:
+            pr = i["pure_rolling"]
+            out.append(f"steering path on {i['base']!r} (steer {g(i['steer_hz'], 3)} Hz, separation "
+                       f"{g(i['separate_hz'], 3)} Hz of {', '.join(i['separate']) or 'nothing'}): steady y_b·R = r₀h/α "
+                       f"= {g(pr['target_yR_m2'], 4)} m² on every truck at {len(pr['speeds_m_s'])} speeds "
+                       f"{g(min(pr['speeds_m_s']), 3)}–{g(max(pr['speeds_m_s']), 4)} m/s, re-checked on the closed "
+                       f"loop (worst departure {g(pr['worst_departure'], 2)})")
         if i.get("note"):
             out.append(i["note"])
         return out

@@ -221,3 +221,12 @@ def steady_curving(family, speeds) -> SteadyCurving:
         y_cf, phi_cf = closed_form_lmo(p, V, model.config["truck"], g.get("D1", 0.0), g.get("D7", 0.0))
         cf = {"y_b_R_m2": y_cf, "phi_b_R_m": phi_cf}
     return SteadyCurving(V, sfx, yR, phiR, ymax, cf)
+
+
+def pure_rolling_yR(params) -> float:
+    """The pure-rolling curving offset y_b·R = r₀h/α (m²), Eq. 10.2.21: the lateral offset
+    at which the rolling-radius difference 2αy/r₀ matches the curve's 2h/R, so the wheels
+    roll round it without longitudinal creep (1763 in·ft on the thesis baseline)."""
+    if not params.alpha > 0:
+        raise ModelError(f"pure rolling needs a conicity α > 0 (got {params.alpha!r})")
+    return params.r_0 * params.h / params.alpha

@@ -130,7 +130,7 @@ def cmd_design(args):
         data.append({"design": d.name, **d.synthesis.to_dict()})
         lines += _design_lines(d)
         data[-1]["margins"] = _margins(d, study, lines)
-        if d.synthesis.method in ("fixed", "scheduled"):
+        if d.synthesis.method in ("fixed", "scheduled", "steering"):
             data[-1]["certificates"] = _certificates(d, study, lines)
     if args.output:
         out = Path(args.output)

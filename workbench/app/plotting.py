@@ -180,17 +180,21 @@ def plot_tracking(results, *, title=None):
                        title=title or "RMS tracking error (Eq. 4.4.3)")
 
 
-def plot_curving(results, *, title=None, stable=None, reference=None, closed_form=False):
+def plot_curving(results, *, title=None, stable=None, reference=None, closed_form=False, pure_rolling=None):
     """Steady curving error y_b·R (in·ft, the thesis's Ch. 10 unit) against speed (ft/s).
 
     ``results``: {label: SteadyCurving}; ``stable``: {label: bool array over its speeds} —
     the curve is drawn only where the closed loop is stable (a steady state exists);
     ``reference``: {label: SteadyCurving} drawn grey dashed (e.g. the passive vehicle);
     ``closed_form``: also draw each result's closed form (Eqs. 10.2.18–20, LMO
-    relative-sensing laws) where it has one, and cite the equations in the title only then.
+    relative-sensing laws) where it has one, and cite the equations in the title only then;
+    ``pure_rolling``: r₀h/α (m², Eq. 10.2.21) drawn as a black horizontal line.
     """
     fig, ax = plt.subplots(figsize=(6.5, 4))
     drew_cf = False
+    if pure_rolling is not None:
+        ax.axhline(pure_rolling / (INCH * FT), color="k", lw=1.0, ls="-", alpha=0.7,
+                   label=f"pure rolling r₀h/α = {pure_rolling / (INCH * FT):.0f} in·ft (Eq. 10.2.21)")
     for label, c in (reference or {}).items():
         for s in c.trucks:
             ax.plot(c.speeds / FT, c.yR[s] / (INCH * FT), color="0.45", ls="--", lw=1.2,

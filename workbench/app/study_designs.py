@@ -155,8 +155,14 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
                 fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
                            yaw_secondary=m.get("yaw_secondary", "parallel"))
                 with _at(where, cpath):
-                    synth, label = synthesis.synthesise(kind, values, fam, default_speed,
-                                                        own_vehicle=p if "vehicle" in c else None)
+                    if kind == "steering":
+                        base_design = next((d.synthesis for d, at in zip(designs, paths)
+                                            if at.startswith(f"{path} ×") and d.synthesis is not None
+                                            and d.controller.get("name") == values["base"]), None)
+                        synth, label = synthesis.steering(values, base_design, fam)
+                    else:
+                        synth, label = synthesis.synthesise(kind, values, fam, default_speed,
+                                                            own_vehicle=p if "vehicle" in c else None)
                 bound = not synth.implementable
                 gp = gv = None
                 if not bound:

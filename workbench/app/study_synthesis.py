@@ -20,12 +20,13 @@ PROBLEM_KEYS = ("design_speed", "sensors", "actuators", "noise", "weights", "act
 METHOD_KEYS = {
     "loop_shaping": ("sensor", "crossover_hz", "washout_hz"),
     "lqr": (),
-    "lqg": ("ltr", "reduce"),
-    "h2": ("time_limit_s", "reduce"),
-    "hinf": ("method", "gamma_tol", "time_limit_s", "reduce"),
+    "lqg": ("ltr", "reduce", "washout_hz"),
+    "h2": ("time_limit_s", "reduce", "washout_hz"),
+    "hinf": ("method", "gamma_tol", "time_limit_s", "reduce", "washout_hz"),
     "file": ("file",),
     "fixed": ("sensors", "washout_hz", "rolloff_hz", "lead", "tune_range", "design_speeds", "zeta_min"),
     "scheduled": ("sensors", "schedule_range", "trim"),
+    "steering": ("base", "steer_hz", "separate_hz", "separate", "fade"),
 }
 
 
@@ -33,7 +34,7 @@ def own_keys(kind):
     """All keys a design controller table of ``kind`` may carry (besides the common ones)."""
     if kind in ("fixed", "scheduled"):
         return METHOD_KEYS[kind] + ("noise", "weights")
-    return METHOD_KEYS[kind] + (() if kind == "file" else PROBLEM_KEYS)
+    return METHOD_KEYS[kind] + (() if kind in ("file", "steering") else PROBLEM_KEYS)
 
 
 def _names(c, key, where, path):
@@ -117,6 +118,8 @@ def parse(kind, c, where, path, base_dir):
         return values
     if kind in ("fixed", "scheduled"):
         return _parse_fixed(c, where, path, base_dir)
+    if kind == "steering":
+        return _parse_steering(c, where, path)
     if "design_speed" in c:
         try:
             values["speed"] = speed_to_si(c["design_speed"], f"{path}.design_speed")
@@ -152,6 +155,42 @@ def parse(kind, c, where, path, base_dir):
                 raise _err(where, f"{path}.{key}", f"expected a string, got {c[key]!r}")
             values[key] = c[key]
     return values
+
+
+def _parse_steering(c, where, path):
+    """A steering law's table: ``base`` (the ``name`` of an earlier controller table of the
+    study: the feedback law it adds the steering path to), the corners ``steer_hz`` and
+    ``separate_hz``, ``separate`` and ``fade`` (:func:`workbench.steering.steering_law`)."""
+    from workbench.steering.law import SEPARATED
+    if not isinstance(c.get("base"), str) or not c["base"]:
+        raise _err(where, f"{path}.base", f"expected the name of an earlier controller table (e.g. "
+                   f"\"whole-range scheduled\"), got {c.get('base')!r}")
+    values = {"base": c["base"]}
+    for key in ("steer_hz", "separate_hz"):
+        if key in c:
+            values[key] = _frequency(c, key, where, path)
+    if "separate" in c:
+        v = c["separate"]
+        if not isinstance(v, list) or any(x not in SEPARATED for x in v):
+            raise _err(where, f"{path}.separate", f"expected a list of some of {list(SEPARATED)}, got {v!r}")
+        values["separate"] = tuple(v)
+    if "fade" in c:
+        if not isinstance(c["fade"], bool):
+            raise _err(where, f"{path}.fade", f"expected true or false, got {c['fade']!r}")
+        values["fade"] = c["fade"]
+    return values
+
+
+def steering(values, base, family):
+    """(steering Design, label): ``base``'s law (a study design) with the steering path."""
+    from plants import ModelError
+    from workbench.steering import steering_design
+    if base is None:
+        raise ModelError(f"base = {values['base']!r}: no earlier controller table of that name designs a law for "
+                         "this model; put the steering table after it")
+    opts = {k: values[k] for k in ("steer_hz", "separate_hz", "separate", "fade") if k in values}
+    d = steering_design(base, family, **opts)
+    return d, d.name
 
 
 def _parse_fixed(c, where, path, base_dir):
@@ -366,5 +405,8 @@ def _synthesise(kind, values, family, default_speed):
         raise StudyError(f"internal: unknown design type {kind!r}")
     if "reduce" in values:
         d = dz.reduce_order(d, tol=values["reduce"])
-    order = f", order {d.controller.nstates}" if "reduction" in d.info else ""
+    if "washout_hz" in values:                     # after the reduction: the wash-out states are kept
+        d = dz.wash_out(d, values["washout_hz"])
+    order = f", order {d.controller.nstates}" if "reduction" in d.info or "washout_hz" in d.info else ""
+    order += f", wash-out {values['washout_hz']:g} Hz" if "washout_hz" in values else ""
     return d, f"{d.name} ({mph}{order})"

@@ -17,7 +17,7 @@ from workbench.app.report.markdown import fmt, table
 #: conicity ±50 % around the design value, masses and inertias ±10 %, K_b and B_c ±20 %.
 SPREAD = {"f": (0.5, 1.5), "alpha": (0.5, 1.5), "m_b": (0.9, 1.1), "m_c": (0.9, 1.1), "I_b": (0.9, 1.1),
           "I_c": (0.9, 1.1), "K_b": (0.8, 1.2), "B_c": (0.8, 1.2)}
-WHOLE_RANGE = ("fixed", "scheduled")
+WHOLE_RANGE = ("fixed", "scheduled", "steering")
 
 
 def _spread(p):

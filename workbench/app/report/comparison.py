@@ -12,6 +12,7 @@ from workbench.analysis.compare import UNUSABLE_CURVING_FACTOR, unusable_note
 from workbench.analysis.metrics import metrics
 from workbench.analysis.scorecard import ScorecardRow
 from workbench.app.report.markdown import fmt, table
+from workbench.app.report.time_section import entry_sentence
 
 #: the columns of the metrics table, in order (headers and which way is better:
 #: :data:`workbench.analysis.metrics.METRICS`)
@@ -78,6 +79,9 @@ def comparison_md(results, study) -> list:
             md += _speed_tables(members, i, cmp_.unusable(i))
             md.append(cmp_.sentence(i))
             md.append("")
+            entry = entry_sentence(members, v)
+            if entry:
+                md += [entry, ""]
     return md
 
 

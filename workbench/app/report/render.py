@@ -66,8 +66,10 @@ def analyze(design, study):
         res["facts"] = design.synthesis.facts()
     V = np.array(study.speeds)
     fed = sc.description["fed_actuators"]
-    if loop.scheduled:               # one closed loop per speed: tables and loops, no single-model figures
-        objs = {"model": model, "asd": None, "curving": None, "tracking": None, "scheduled": loop.controller}
+    res["steady_curve"] = _steady_curves(design, study, sc)
+    if loop.scheduled:               # one closed loop per speed: tables, loops and curving, no single-model figures
+        objs = {"model": model, "asd": None, "tracking": None, "scheduled": loop.controller,
+                "curving": None if model.config["yaw_secondary"] == "series" else True}
         objs["loops"] = {(a, v): broken_loop(loop.model(v), v, a)[0] for a in fed
                          for v in V if sc.row(v).stable}
         return res, objs
@@ -81,6 +83,40 @@ def analyze(design, study):
     objs["loops"] = {(a, v): broken_loop(model, v, a)[0] for a in fed for v in V
                      if sc.row(v).stable}
     return res, objs
+
+
+#: Radius of the steady-curve table when the study has no simulated curve (m).
+STEADY_CURVE_RADIUS_M = 1000.0
+
+
+def steady_curve_radius(study) -> float:
+    """The radius (m) of the report's steady-curve table: the study's simulated curve's, else
+    :data:`STEADY_CURVE_RADIUS_M`."""
+    sim = getattr(study, "simulation", None) or {}
+    curve = sim.get("curve") if isinstance(sim, dict) else getattr(sim, "curve", None)
+    r = (curve or {}).get("radius_m") if isinstance(curve, dict) else getattr(curve, "radius_m", None)
+    return float(r) if r else STEADY_CURVE_RADIUS_M
+
+
+def _steady_curves(design, study, sc):
+    """Per study speed where the closed loop is stable: the steady curve of
+    :func:`workbench.timedomain.steady.steady_curve` at :func:`steady_curve_radius` (its
+    to_dict), or the reason there is none."""
+    from plants import ModelError
+    from workbench.timedomain.steady import steady_curve
+    if design.family.get("yaw_secondary", "parallel") == "series":
+        return None
+    R = steady_curve_radius(study)
+    out = []
+    for v in study.speeds:
+        if not sc.row(v).stable:
+            out.append({"speed_m_s": float(v), "note": "unstable: no steady state"})
+            continue
+        try:
+            out.append(steady_curve(design.family, v, R).to_dict())
+        except ModelError as exc:
+            out.append({"speed_m_s": float(v), "note": str(exc)})
+    return out
 
 
 def _tracking_curve(model, V, output):
@@ -138,15 +174,18 @@ def _curving_figure(design, model, study):
     passive vehicle (same parameters, no control) as a reference; the closed form of
     Eqs. 10.2.18–20 is drawn (and cited) only for a thesis law on the LMO (relative
     sensing through the D gains), the case it was derived for."""
+    from workbench.analysis.curving import pure_rolling_yR
     Vc = np.linspace(0.5, study.speed_range[1], 60)
     passive = {k: design.family[k] for k in ("params", "carbody", "truck", "yaw_secondary") if k in design.family}
     is_passive = "controller" not in design.family and not any((model.config.get("gains") or {}).values())
     thesis_law = design.synthesis is None and design.family.get("controller") is None
     ref = None if is_passive else {"passive (same vehicle)": steady_curving(passive, Vc)}
-    stable = {design.name: spectral_abscissa(model, Vc) <= UNSTABLE_TOL}
-    return plotting.plot_curving({design.name: steady_curving(model, Vc)}, stable=stable, reference=ref,
-                                 closed_form=thesis_law and model.config["carbody"] == "lmo",
-                                 title=f"{design.name}: steady curving error")
+    loop = closed_loop(design.family)
+    stable = {design.name: np.linalg.eigvals(loop.system_matrices(Vc)).real.max(axis=-1) <= UNSTABLE_TOL}
+    target = pure_rolling_yR(model.params) if model.config["truck"] == "rc" else None
+    return plotting.plot_curving({design.name: steady_curving(loop if loop.scheduled else model, Vc)}, stable=stable,
+                                 reference=ref, closed_form=thesis_law and model.config["carbody"] == "lmo",
+                                 pure_rolling=target, title=f"{design.name}: steady curving error")
 
 
 def hunting_branches(rl, model, *, n=4, max_hz=20.0):
@@ -314,7 +353,35 @@ def _tracking_md(res, figs):
     md.append(table(["V [mph]", "RMS tracking error [in]", "steady curving y_b·R [in·ft]",
                      "control power 0.3–30 Hz [hp]", "RMS effort 0.1–50 Hz"], rows))
     md.append("")
+    md += _steady_curve_md(res)
     return md
+
+
+def _steady_curve_md(res):
+    """The steady-curve table: per truck y_b·R against pure rolling, per wheelset the angle of
+    attack and Tγ, per yaw actuator the torque per unit curvature."""
+    runs = [c for c in (res.get("steady_curve") or []) if "yR_m2" in c]
+    if not runs:
+        return []
+    R = runs[0]["radius_m"]
+    rows = []
+    for c in runs:
+        ratio = ", ".join(f"{('truck ' + s + ': ') if s else ''}{fmt(v, 3)}" for s, v in c["pure_rolling_ratio"].items())
+        aoa = max(abs(x) for x in c["xi_y_rad"].values())
+        tg = ", ".join(fmt(x, 3) for x in c["tgamma_n"].values())
+        # below 1 N·m per 1/km is round-off of a law with no gain at DC (its wash-out): 0
+        torque = ", ".join(f"{k} {fmt(v * 1e-6 if abs(v) >= 1e3 else 0.0, 3)}"
+                           for k, v in c["actuator_per_curvature_si_m"].items() if k.startswith("T")) or "—"
+        rows.append([fmt(c["speed_m_s"] / MPH, 3), ratio, fmt(1e3 * aoa, 3), tg, torque])
+    notes = [f"{fmt(c['speed_m_s'] / MPH, 3)} mph: {c['note']}" for c in res["steady_curve"] if "note" in c]
+    return ([f"Steady curve, R = {fmt(R)} m, no cant (final value of the closed loop's first-order system; "
+             f"pure rolling r₀h/α = {fmt(runs[0]['target_yR_m2'], 4)} m², Eq. 10.2.21). Angle of attack: the "
+             "largest |ξ_y| over the wheelsets (the linear model gives every wheelset its truck's tangent); "
+             "Tγ = 2f(ξ_x² + ξ_y²) per wheelset, front to rear; torque per unit curvature T·R "
+             "(kN·m per 1/km).", ""]
+            + [table(["V [mph]", "y_b·R / r₀h/α", "angle of attack [mrad]", "Tγ per wheelset [N]",
+                      "yaw torque per curvature [kN·m per 1/km]"], rows), ""]
+            + ([" ".join(notes), ""] if notes else []))
 
 
 #: said under every margin table: the conventions of its numbers (plants.numerics.stability_margins.siso_margins)

@@ -18,7 +18,9 @@ def controller_of(design):
         return None
     if design.synthesis is not None:
         d = design.synthesis
-        speeds = [s["speed_m_s"] for s in d.info["per_speed"]] if d.method == "fixed" else d.speed_m_s
+        # a fixed law read from a file has no per-speed tuning record: no design speeds to write
+        speeds = ([s["speed_m_s"] for s in d.info["per_speed"]] if d.method == "fixed" and "per_speed" in d.info
+                  else d.speed_m_s)
         return controller(d), d.method, speeds, {}
     gains = design.family.get("gains")
     if gains is None or not any(np.asarray(list(dict(gains).values()), float)):
@@ -35,7 +37,7 @@ def _file_name(design, got) -> str | None:
     if got is None:
         return None
     carbody = design.family["carbody"]
-    if got[1] in ("fixed", "scheduled"):
+    if got[1] in ("fixed", "scheduled", "steering"):
         return f"controllers/whole-range-{got[1]}-{carbody}.mat"
     return f"controllers/{slug(design.name)}.mat"
 

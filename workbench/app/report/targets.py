@@ -4,9 +4,13 @@ For every fixed or speed-scheduled design of the study (per vehicle): the certif
 the certification range; stability on the study's speed range (dense grid, closed loop);
 least damping over 20–600 ft/s; at each study speed the loop margins at every actuator
 (GM ≥ 6 dB both sides, |PM| ≥ 45°), the multi-loop disk margin (≥ 0.5), the control
-power (≤ 1 hp), the steady-curving error (≤ the passive vehicle's) and the RMS tracking
-error and ASD hunting peak against every thesis design of the same vehicle that is stable
-at that speed."""
+power (≤ 1 hp), the steady-curving error (≤ the passive vehicle's, and ≤ 1.05 × the
+pure-rolling value r₀h/α of Eq. 10.2.21 on the worst truck), the RMS tracking error and ASD
+hunting peak against every thesis design of the same vehicle that is stable at that speed,
+and, where the study has a time section, the curve entry: the peak y_b on the worst truck
+≤ the passive vehicle's on the same entry, and the peak actuator torque beside the torque the
+thesis law ε = (1, 0, 0) needs there (no actuator rating is cited: the thesis law's own
+requirement is the reference, see :data:`TORQUE_REFERENCE`)."""
 from __future__ import annotations
 
 import math
@@ -19,6 +23,8 @@ from workbench.analysis.compare import curving_factor, unusable_note
 from workbench.analysis.metrics import metric
 from workbench.analysis.scorecard import SPECTRAL_ABSCISSA_KEY, ScorecardRow
 from workbench.app.report.markdown import fmt, table
+from workbench.app.report.time_section import curve_entry
+from workbench.analysis.curving import pure_rolling_yR
 
 #: the metrics checked against a bound or against the thesis designs (names, units and which
 #: way is better: :data:`workbench.analysis.metrics.METRICS`)
@@ -26,7 +32,7 @@ TE, ASD, POWER, MULTILOOP = (metric(k) for k in ("rms_te_in", "asd_peak_g2_per_h
                                                  "multiloop_disk_alpha"))
 
 THESIS_TYPES = ("none", "relative_steering", "passive_asymmetric")
-WHOLE_RANGE = ("fixed", "scheduled")
+WHOLE_RANGE = ("fixed", "scheduled", "steering")
 #: Why a whole-range design can miss a target: what its method optimises and what it leaves
 #: as an outcome (said under the table whenever a target is missed).
 WHY = {
@@ -39,6 +45,16 @@ WHY = {
                   "are not constraints of that convex problem but outcomes of the weights (the study file's "
                   "`weights`)."),
 }
+#: The steering issue's bar: steady curving within 5 % of pure rolling on the worst truck.
+PURE_ROLLING_FACTOR = 1.05
+#: What the curve-entry torque is compared with: the thesis's relative-steering law, whose
+#: gains the thesis gives (no rating of a bogie yaw actuator is in the thesis or a source
+#: the workbench cites; a user with one compares the table's peak torque with it).
+TORQUE_REFERENCE = (1.0, 0.0, 0.0)
+WHY["steering"] = ("Why: the steering path (quasi-static torques to pure rolling, low-passed curvature and "
+                   "cant-deficiency estimates) is added to the base law without re-tuning it; the separation that "
+                   "keeps the base law from fighting the transition feeds low-passed curve estimates to it, which "
+                   "costs damping, ride and phase margin as its corner rises (the study file's `separate_hz`).")
 _HOW = {"common": "common Lyapunov matrix (vertex LMIs)", "affine": "Lyapunov matrix affine in 1/V (vertex LMIs)",
         "piecewise": "Lyapunov matrix piecewise affine in 1/V (Lyapunov equations, no SDP)"}
 
@@ -60,6 +76,18 @@ def _least_damping(design, lo, hi):
     z = damping_ratios(np.linalg.eigvals(A)).min(axis=-1)
     k = int(np.argmin(z))
     return float(z[k]), float(V[k])
+
+
+def _pure_rolling_target(result, design):
+    """r₀h/α (m²) of the design's vehicle: from its steady-curve table, else its parameters;
+    None for an RIW truck (no pure rolling) or when neither is there."""
+    for c in result.get("steady_curve") or []:
+        if "target_yR_m2" in c:
+            return c["target_yR_m2"] if math.isfinite(c["target_yR_m2"]) else None
+    fam = design.family
+    if "params" not in fam or fam.get("truck", "rc") != "rc":
+        return None
+    return pure_rolling_yR(fam["params"])
 
 
 def targets_md(results, study, cert_items=None) -> list:
@@ -117,13 +145,14 @@ def targets_md(results, study, cert_items=None) -> list:
             add(f"{mph}: control power ≤ 1 hp", POWER.read(s) <= 1.0, f"{fmt(POWER.read(s))} {POWER.unit}")
             ps_passive = None if passive is None else ScorecardRow.from_dict(passive["speeds"][i])
             if ps_passive is not None and s.curving_yR_m2 and ps_passive.curving_yR_m2:
-                mine, ref = s.curving_yR_m2, ps_passive.curving_yR_m2
-                worst = max(abs(mine[k]) / abs(ref[k]) for k in mine)
-                bad = unusable_note(curving_factor(s, ps_passive))
+                # worst truck against passive's worst truck: a steering law puts every truck at pure
+                # rolling, which is further out than the passive RPB's under-curving rear truck
+                worst = curving_factor(s, ps_passive)
+                bad = unusable_note(worst)
                 if bad:
                     unusable.append(f"{mph} ({bad})")
-                add(f"{mph}: steady curving ≤ passive", worst <= 1 + 1e-9,
-                    f"worst truck |y_b·R| = {fmt(worst, 6)} × passive" + (f"; **{bad}**" if bad else ""))
+                add(f"{mph}: steady curving ≤ passive (worst truck)", worst <= 1 + 1e-9,
+                    f"worst truck |y_b·R| = {fmt(worst, 6)} × passive's worst" + (f"; **{bad}**" if bad else ""))
             te, asd = TE.read(s), ASD.read(s)
             for p in peers:
                 ps = ScorecardRow.from_dict(by_name[p.name]["speeds"][i])
@@ -134,6 +163,30 @@ def targets_md(results, study, cert_items=None) -> list:
                     f"{fmt(te)} {TE.unit} vs {fmt(pte)} {TE.unit} ({fmt(te / pte, 3)}×)")
                 add(f"{mph}: ASD hunting peak below {p.name}", ASD.beats(asd, pasd),
                     f"{fmt(asd)} vs {fmt(pasd)} {ASD.unit} ({fmt(asd / pasd, 3)}×)")
+            target = _pure_rolling_target(r, d)
+            if s.curving_yR_m2 and target is not None:
+                worst_pr = max(abs(x) for x in s.curving_yR_m2.values()) / target
+                add(f"{mph}: steady curving ≤ {PURE_ROLLING_FACTOR:g} × r₀h/α (worst truck)",
+                    worst_pr <= PURE_ROLLING_FACTOR,
+                    f"{fmt(worst_pr, 4)} × r₀h/α = {fmt(target, 4)} m²" + (
+                        "" if passive is None or not ps_passive.curving_yR_m2 else
+                        f" (passive {fmt(max(abs(x) for x in ps_passive.curving_yR_m2.values()) / target, 4)} ×)"))
+            entry = curve_entry(r, v)
+            if entry is not None:
+                ref = curve_entry(passive, v) if passive is not None else None
+                ok = ref is None or ref["peak_y_b_m"] is None or entry["peak_y_b_m"] <= ref["peak_y_b_m"]
+                why = ("passive: no bounded run (unstable)" if ref is not None and ref["peak_y_b_m"] is None else
+                       "" if ref is None else f"passive {fmt(1e3 * ref['peak_y_b_m'], 3)} mm")
+                add(f"{mph}: curve entry, peak y_b ≤ passive's (worst truck)", ok,
+                    f"{fmt(1e3 * entry['peak_y_b_m'], 3)} mm; {why}")
+                law = next((by_name[x.name] for x in peers if x.controller.get("type") == "relative_steering"
+                            and tuple(x.controller.get("eps", ())) == TORQUE_REFERENCE), None)
+                lt = curve_entry(law, v) if law is not None else None
+                if lt is not None and lt["peak_torque_n_m"] is not None:
+                    add(f"{mph}: curve entry, peak torque ≤ thesis law ε=(1, 0, 0)'s", 
+                        entry["peak_torque_n_m"] <= lt["peak_torque_n_m"],
+                        f"{fmt(1e-3 * entry['peak_torque_n_m'], 3)} kN·m vs "
+                        f"{fmt(1e-3 * lt['peak_torque_n_m'], 3)} kN·m (RMS {fmt(1e-3 * entry['rms_torque_n_m'], 3)} kN·m)")
         met = sum(1 for x in rows if x[1] == "met")
         md += [f"### Targets: {d.name}", "",
                f"{met} of {len(rows)} targets met. Where one is not, the row says by how much."

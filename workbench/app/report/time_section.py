@@ -4,6 +4,8 @@ metrics in ``numbers.json`` under ``time`` and a table across designs, the curve
 the random run drawn per design, and the synthesised track's PSD against the analytic one."""
 from __future__ import annotations
 
+import math
+
 from plants.units import MPH
 
 from workbench.app import plotting
@@ -43,6 +45,48 @@ def track_figure(study, figdir) -> str:
     trk = random_of(spec, v)
     plotting.save(plot_track_psd(trk, spectrum(spec.random["spectrum"])), figdir / "time-track-psd.png")
     return "figures/time-track-psd.png"
+
+
+def curve_entry(result, speed):
+    """The curve-entry run of a design's report result at ``speed`` (m/s): {peak_y_b_m
+    (worst truck, m; None: no bounded run), peak_torque_n_m, rms_torque_n_m (largest over
+    the yaw actuators, N·m)}, or None when the study has no curve run at that speed."""
+    runs = (result.get("time") or {}).get("curve") or {}
+    run = next((x for k, x in runs.items() if math.isclose(float(k), speed, rel_tol=1e-9)), None)
+    if run is None:
+        return None
+    if not isinstance(run, dict):                     # "unstable closed loop at this speed: ..."
+        return {"peak_y_b_m": None, "peak_torque_n_m": None, "rms_torque_n_m": None}
+    trucks = run["curve"]["trucks"].values()
+    yaw = [a for k, a in run["actuators"].items() if "peak_n_m" in a]
+    return {"peak_y_b_m": max(e["peak_y_b_m"] for e in trucks),
+            "peak_torque_n_m": max((a["peak_n_m"] for a in yaw), default=0.0),
+            "rms_torque_n_m": max((a["rms_n_m"] for a in yaw), default=0.0)}
+
+
+def entry_sentence(results, speed) -> str:
+    """One sentence on the curve entry at ``speed`` (m/s) of one vehicle's designs: the
+    lowest worst-truck peak y_b, the passive vehicle's, and the designs above it ('' without
+    curve runs)."""
+    got = {r["name"]: curve_entry(r, speed) for r in results}
+    got = {k: v for k, v in got.items() if v is not None}
+    if not got:
+        return ""
+    passive = next((got.get(r["name"]) for r in results if not r["gains"]
+                    and r["description"].get("controller") is None), None)
+    ok = {k: v for k, v in got.items() if v["peak_y_b_m"] is not None}
+    if not ok:
+        return "Curve entry: no design has a bounded run at this speed."
+    best = min(ok, key=lambda k: ok[k]["peak_y_b_m"])
+    out = f"Curve entry: lowest peak y_b {fmt(1e3 * ok[best]['peak_y_b_m'], 3)} mm ({best})"
+    if passive is not None and passive["peak_y_b_m"] is not None:
+        ref = passive["peak_y_b_m"]
+        above = [f"{k} ({fmt(v['peak_y_b_m'] / ref, 3)}×)" for k, v in ok.items() if v["peak_y_b_m"] > ref * (1 + 1e-9)]
+        out += f"; passive {fmt(1e3 * ref, 3)} mm" + (f"; above passive's peak: {', '.join(above)}" if above else
+                                                      "; no design above passive's peak")
+    elif passive is not None:
+        out += "; the passive vehicle is unstable here (no bounded run)"
+    return out + "."
 
 
 def _worst(m, key, field):
