@@ -93,7 +93,7 @@ class Design:
             out.append(f"reduced {r['full_order']} → {r['order']} states (H2 {g(r['h2_full'])} → "
                        f"{g(r['h2_reduced'])}{inf}; {r.get('criteria', 'H2 cost within tolerance')} "
                        f"{r['tolerance']:g})")
-        if synthesised and i.get("washout_hz"):
+        if synthesised and self.method in ("lqg", "h2", "hinf") and i.get("washout_hz"):     # wash_out's
             out.append(f"sensor wash-out s/(s + ω) at {g(i['washout_hz'], 3)} Hz on every input (steady curving "
                        "kept at the passive vehicle's): 'this controller's' H2 cost and ‖T_zw‖∞ above are the "
                        "washed law's, the synthesis's γ and the reduction's norms the law's before it")

@@ -30,6 +30,8 @@ from sphinx.util.nodes import nested_parse_with_titles
 from docutils import nodes
 from docutils.statemachine import StringList
 
+from workbench.steering import law as _steer
+
 LOG = logging.getLogger(__name__)
 HERE = Path(__file__).resolve().parent
 
@@ -189,7 +191,9 @@ KEY_DOCS = {
     # method options
     "controllers.sensor": ("sensor kind (no truck suffix)", "—", None, "the one sensor of the loop-shaping law"),
     "controllers.crossover_hz": ("frequency", "Hz (or with a unit)", None, "loop-shaping crossover"),
-    "controllers.washout_hz": ("frequency", "Hz (or with a unit)", None, "wash-out corner (zero static gain)"),
+    "controllers.washout_hz": ("frequency", "Hz (or with a unit)", None,
+                               "wash-out corner (zero static gain); `lqg`/`h2`/`hinf`: on every sensor after "
+                               "synthesis and reduction, so steady curving stays the passive vehicle's"),
     "controllers.ltr": ("number in (0, 1e6]", "—", "no recovery", "loop-transfer-recovery gain q of the Kalman filter"),
     "controllers.reduce": ("number in (0, 1)", "relative", "no reduction",
                            "balanced truncation within this fraction of the H2 cost (H∞: also of ‖T_zw‖∞)"),
@@ -205,6 +209,17 @@ KEY_DOCS = {
     "controllers.schedule_range": ("[low, high] speeds", "speed", None, "speed range of the LPV schedule"),
     "controllers.trim": ("number in (0, 1]", "—", None,
                          "scale of the synthesised output (a trimmed law is certified by `certify`, not by the synthesis)"),
+    "controllers.base": ("name of an earlier controller table", "—", "(required)",
+                         "steering: the whole-range law the steering path is added to (same model)"),
+    "controllers.steer_hz": ("frequency", "Hz (or with a unit)", f"{_steer.DEFAULT_STEER_HZ:g}",
+                             "steering: corner of the curvature and cant-deficiency estimates of the torque"),
+    "controllers.separate_hz": ("frequency", "Hz (or with a unit)", f"{_steer.DEFAULT_SEPARATE_HZ:g}",
+                                "steering: corner of the separation (what the base law is not to see)"),
+    "controllers.separate": ("list of `curvature` / `cant_deficiency`", "—",
+                             "[" + ", ".join(f'"{x}"' for x in _steer.SEPARATED) + "]",
+                             "steering: parts of the quasi-static curve removed from the base law's inputs"),
+    "controllers.fade": ("true / false", "—", "true",
+                         "steering: the curvature separation fades to 0 at the schedule's lowest speed (affine in 1/V)"),
     "controllers.file": ("file name, or [vertex1, vertex2]", "—", "(required)",
                          "a saved controller (.mat/.npz), or the two vertex files of a scheduled one"),
     # [[ride_goals]]
@@ -293,7 +308,11 @@ def _signature_default(key, kinds) -> str:
     spec = SIGNATURE_DEFAULTS[key]
     out = []
     for kind in kinds:
-        fn, arg = spec.get(kind, spec.get("*"))
+        got = spec.get(kind, spec.get("*"))
+        if got is None:                              # an option the type adds on top: off unless given
+            out.append("none")
+            continue
+        fn, arg = got
         f = getattr(dz, fn)
         f = f.__init__ if inspect.isclass(f) else f
         d = f.__kwdefaults__[arg]                    # (keyword-only; not the signature autodoc rewrites)

@@ -45,7 +45,9 @@ def _row_without_margins(r):
 def test_whole_range_files_exist(files):
     names = {f.name for f in files}
     for n in ("whole-range-fixed-rpb.mat", "whole-range-fixed-lmo.mat", "whole-range-scheduled-rpb-vertex1.mat",
-              "whole-range-scheduled-rpb-vertex2.mat"):
+              "whole-range-scheduled-rpb-vertex2.mat", "whole-range-steering-rpb-vertex1.mat",
+              "whole-range-steering-rpb-vertex2.mat", "whole-range-steering-lmo-vertex1.mat",
+              "whole-range-steering-lmo-vertex2.mat"):
         assert n in names, n
 
 
@@ -54,7 +56,7 @@ def test_each_saved_controller_reloads_to_the_committed_scorecard(files, numbers
     from the reloaded .mat equals the committed one (rtol 1e-9: same path, same inputs)."""
     checked = 0
     for f in files:
-        if "scheduled" in f.name:
+        if "-vertex" in f.name:                    # a scheduled law's vertex: the tests below
             continue
         K = load_controller(f)
         name = next(n for n, r in numbers.items() if r.get("saved") == f"controllers/{f.name}")
@@ -82,6 +84,25 @@ def test_scheduled_vertices_rebuild_the_schedule(files, numbers):
     want = numbers[name]["speeds"][0]
     assert sc.rows[0]["iso_awd_m_s2"] == pytest.approx(want["iso_awd_m_s2"], rel=1e-9)
     assert sc.stability["stable_over_range"]
+
+
+@pytest.mark.parametrize("carbody", ["rpb", "lmo"])
+def test_steering_vertices_reload_to_the_committed_scorecard_at_pure_rolling(files, numbers, carbody):
+    """The saved steering law (two vertex files) rebuilds the committed scorecard at 100 mph
+    (1e-9: same path) and curves at the pure-rolling offset r₀h/α on every truck (1e-6,
+    Eq. 10.2.21, against the thesis parameters, not the committed number)."""
+    v = [load_controller(f) for f in files if f"steering-{carbody}-vertex" in f.name]
+    assert len(v) == 2 and all(K.meta["schedule"] == SCHEDULE_RULE for K in v)
+    S = ScheduledController([(K.meta["theta"][0], K) for K in v])
+    name = next(n for n, r in numbers.items() if "steering" in n and "ε" not in n and r["config"]["carbody"] == carbody)
+    p = plants.thesis_baseline()
+    sc = workbench.score(dict(params=p, carbody=carbody), S, speeds=["100 mph"], speed_range=(3.048, 182.88),
+                         margins=False)
+    want = numbers[name]["speeds"][0]
+    assert sc.rows[0]["iso_awd_m_s2"] == pytest.approx(want["iso_awd_m_s2"], rel=1e-9)
+    target = p.r_0 * p.h / p.alpha
+    for s, yR in sc.rows[0]["curving_yR_m2"].items():
+        assert yR == pytest.approx(target, rel=1e-6), s
 
 
 def test_report_states_certificates_and_targets():

@@ -20,7 +20,7 @@ CONTROLLER_KEYS = {
     "gains": (("gains",), ("gains",)),
 }
 for _kind in synthesis.METHOD_KEYS:                       # designed controllers
-    CONTROLLER_KEYS[_kind] = (synthesis.own_keys(_kind), ("file",) if _kind == "file" else ())
+    CONTROLLER_KEYS[_kind] = (synthesis.own_keys(_kind), {"file": ("file",), "steering": ("base",)}.get(_kind, ()))
 COMMON_KEYS = ("type", "trucks", "carbodies", "vehicle", "name")
 MODEL_KEYS = ("carbody", "truck", "yaw_secondary", "vehicle", "name")
 

@@ -28,6 +28,8 @@ _EXPORTS = {
     "FlangeContact": "workbench.timedomain.limits",
     "CreepSaturation": "workbench.timedomain.limits",
     "run_metrics": "workbench.timedomain.metrics",
+    "steady_curve": "workbench.timedomain.steady",
+    "SteadyCurve": "workbench.timedomain.steady",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -1,0 +1,151 @@
+"""Controllers that steer (issue 18): the pure-rolling target of Eq. 10.2.21, the quasi-static
+torques against their closed form, and the steering laws built on the design study's saved
+whole-range laws — their steady curving by two independent paths (the second-order
+equilibrium K q = F of steady_curving, the first-order core's final value x = −A⁻¹B d),
+stability over the whole range, and clear errors for what cannot steer."""
+from pathlib import Path
+
+import control as ct
+import numpy as np
+import pytest
+
+import plants
+from controllers.io import load_controller, vertex_paths
+from controllers.scheduled import ScheduledController
+from controllers.design.washout import washout_matrices
+from plants import ModelError
+from plants.units import FT, INCH, MPH
+from workbench.analysis.curving import pure_rolling_yR, steady_curving
+from workbench.closedloop import closed_loop
+from workbench.steering import quasi_static, steering_design, steering_law
+from workbench.timedomain.steady import steady_curve
+
+SAVED = Path(__file__).resolve().parents[2] / "reports" / "designs" / "controllers"
+
+#: off the study's grid: speeds none of the designs were tuned or reported at (m/s)
+SPEEDS = (11.3, 37.7, 81.0, 133.0)
+
+
+@pytest.fixture(scope="module")
+def p():
+    return plants.presets.thesis_baseline()
+
+
+def _bare(p, carbody):
+    return {"params": p, "carbody": carbody, "truck": "rc", "yaw_secondary": "parallel"}
+
+
+def _scheduled(stem):
+    vs = [load_controller(f) for f in vertex_paths(SAVED / stem)]
+    return ScheduledController([(float(np.ravel(K.meta["theta"])[0]), K) for K in vs], name="base")
+
+
+@pytest.fixture(scope="module")
+def laws(p):
+    """The study's RPB steering law (scheduled base, both parts separated) and the LMO's
+    (fixed base, no separation), rebuilt from the saved base laws."""
+    rpb = steering_law(_scheduled("whole-range-scheduled-rpb.mat"), _bare(p, "rpb"), steer_hz=0.5, separate_hz=0.8)
+    lmo = steering_law(load_controller(SAVED / "whole-range-fixed-lmo.mat"), _bare(p, "lmo"), steer_hz=0.5,
+                       separate=())
+    return {"rpb": rpb, "lmo": lmo}
+
+
+def test_pure_rolling_offset_is_the_thesis_value(p):
+    """r₀h/α on the thesis baseline: 1763 in·ft (Eq. 10.2.21, THESIS_NOTES; 4 digits)."""
+    assert pure_rolling_yR(p) == pytest.approx(p.r_0 * p.h / p.alpha, rel=1e-15)
+    assert pure_rolling_yR(p) / (INCH * FT) == pytest.approx(1763, rel=5e-4)
+    with pytest.raises(ModelError, match="conicity"):
+        pure_rolling_yR(p.replace(alpha=0.0))
+
+
+def test_passive_rc_truck_tends_to_pure_rolling_at_low_speed(p):
+    """The passive RC-LMO's y_b·R → r₀h/α as V → 0, the departure ∝ V² (the frame load m·V²κ
+    against speed-independent guidance): 1e-5 at 0.1 m/s, and ×9 (to 1e-3) for 3× the speed."""
+    t = pure_rolling_yR(p)
+    V = np.array([0.1, 0.3, 0.9])
+    dev = steady_curving(_bare(p, "lmo"), V).yR[""] / t - 1.0
+    assert abs(dev[0]) < 1e-5
+    assert dev[1] / dev[0] == pytest.approx(9.0, rel=1e-3) and dev[2] / dev[1] == pytest.approx(9.0, rel=1e-3)
+
+
+def test_quasi_static_torques_are_the_yaw_secondarys_preload(p):
+    """Pure rolling on the RPB takes T = ∓K_b·L per unit curvature (front −, rear +: the yaw
+    secondary deflected by the geometric angle L·κ between truck and carbody), the same
+    cant-deficiency torque on both trucks (the vehicle's fore-aft symmetry); on the LMO (no
+    carbody yaw) no curvature torque. Closed form to 1e-9."""
+    qr, ql = quasi_static(_bare(p, "rpb")), quasi_static(_bare(p, "lmo"))
+    KbL = p.K_b * p.L
+    assert qr.torque[0, 0] == pytest.approx(-KbL, rel=1e-9) and qr.torque[1, 0] == pytest.approx(KbL, rel=1e-9)
+    assert qr.torque[0, 1] == pytest.approx(qr.torque[1, 1], rel=1e-9) and qr.torque[0, 1] < 0
+    assert abs(ql.torque[0, 0]) <= 1e-9 * KbL
+    assert ql.torque[0, 1] == pytest.approx(qr.torque[0, 1], rel=1e-9)
+
+
+@pytest.mark.parametrize("carbody", ["rpb", "lmo"])
+def test_steering_law_curves_at_pure_rolling_by_two_paths(p, laws, carbody):
+    """At speeds off the design grid, both trucks at y_b·R = r₀h/α: steady_curving (K q = F)
+    to 1e-6, and the first-order core's final value equals it to 1e-8; at pure rolling the
+    longitudinal creepages of a truck's two wheelsets cancel (ξ_x = ±αaφ_b/r₀: no net yaw
+    moment from longitudinal creep; |ξ_x,front + ξ_x,rear| ≤ 1e-9 of |ξ_x|)."""
+    fam = dict(_bare(p, carbody), controller=laws[carbody])
+    t = pure_rolling_yR(p)
+    sc = steady_curving(fam, list(SPEEDS))
+    for i, v in enumerate(SPEEDS):
+        c = steady_curve(fam, v, 1000.0)
+        for s in sc.trucks:
+            assert sc.yR[s][i] == pytest.approx(t, rel=1e-6), (v, s)
+            assert c.yR_m2[s] == pytest.approx(sc.yR[s][i], rel=1e-8), (v, s)
+        axles = list(c.xi_x)
+        for front, rear in zip(axles[0::2], axles[1::2]):
+            pair = c.xi_x[front] + c.xi_x[rear]
+            assert abs(pair) <= 1e-9 * abs(c.xi_x[front]) and abs(c.xi_x[front]) > 0, (v, front)
+
+
+def test_steering_laws_are_stable_over_the_whole_range(laws, p):
+    """Closed-loop eigenvalues on 300 speeds 1–600 ft/s: all in the left half-plane."""
+    V = np.geomspace(1 * FT, 600 * FT, 300)
+    for carbody, K in laws.items():
+        lam = np.linalg.eigvals(closed_loop(_bare(p, carbody), K).system_matrices(V))
+        assert lam.real.max() < 0, carbody
+
+
+def test_passive_and_washed_out_laws_keep_passive_curving(p):
+    """Two paths agree for a law without a steering path (the passive RPB's y_b·R), and a
+    single-speed H2 law washed out at 0.05 Hz (no gain at DC) curves exactly like the passive
+    vehicle (1e-9), which the unwashed law does not (it is 5× off)."""
+    fam = _bare(p, "rpb")
+    ref = steady_curving(fam, [44.704])
+    c = steady_curve(fam, 44.704, -800.0)
+    for s in ref.trucks:
+        assert c.yR_m2[s] == pytest.approx(ref.yR[s][0], rel=1e-9)
+    K = load_controller(SAVED / "rc-rpb-h2-100-mph-order-18.mat")
+    A, B, C, D = washout_matrices(K.A, K.B, K.C, K.D, 0.05)
+    Kw = ct.ss(A, B, C, D, inputs=list(K.input_labels), outputs=list(K.output_labels), name="washed")
+    # zero at DC analytically; numerically the H2 law's own conditioning (‖A_K⁻¹‖ large) leaves 2e-10
+    assert np.abs(Kw.dcgain()).max() <= 1e-8 * np.abs(Kw(1j * 1e3)).max()
+    got = steady_curving(dict(fam, controller=Kw), [44.704])
+    raw = steady_curving(dict(fam, controller=K), [44.704])
+    for s in ref.trucks:
+        assert got.yR[s][0] == pytest.approx(ref.yR[s][0], rel=1e-9)
+    assert max(abs(raw.yR[s][0] / ref.yR[s][0]) for s in ref.trucks) > 5
+
+
+def test_what_cannot_steer_is_refused(p):
+    """A base with gain at DC on a relative angle and no separation (it holds the truck
+    elsewhere; with the separation its input reads zero in the quasi-static curve, so it
+    curves at r₀h/α all the same), an unknown separation, an RIW truck, a family that
+    already has a law, a corner ≤ 0: each a ModelError naming it."""
+    from controllers.design import Design
+    K = ct.ss([], [], [], [[1e6]], inputs=["dphi_rel"], outputs=["T_bc"], name="static")
+    with pytest.raises(ModelError, match="not pure rolling"):
+        steering_design(Design(K, "given", name="static"), _bare(p, "lmo"), separate=())
+    d = steering_design(Design(K, "given", name="static"), _bare(p, "lmo"))
+    assert d.info["pure_rolling"]["worst_departure"] <= 1e-6
+    with pytest.raises(ModelError, match="unknown part"):
+        steering_law(K, _bare(p, "lmo"), separate=("speed",))
+    with pytest.raises(ModelError, match="RIW"):
+        quasi_static(dict(_bare(p, "lmo"), truck="riw"))
+    with pytest.raises(ModelError, match="bare vehicle"):
+        quasi_static(dict(_bare(p, "lmo"), eps=(1, 0, 0)))
+    with pytest.raises(ValueError, match="steer_hz"):
+        steering_law(K, _bare(p, "lmo"), steer_hz=0.0)
