@@ -113,3 +113,44 @@ def test_report_states_certificates_and_targets():
     assert "whole-range fixed" in md and "whole-range scheduled" in md
     for sentence in ("At 100 mph, ", "At 150 mph, ", "At 200 mph, "):
         assert sentence in md
+
+
+def _saved_laws(files, numbers):
+    """(design name, vehicle, controller) of every saved controller of the report: single
+    files as they are, a scheduled law's two vertex files as one ScheduledController."""
+    out, seen = [], set()
+    for f in files:
+        if "-vertex" in f.name:
+            stem = f.name.split("-vertex")[0]
+            if stem in seen:
+                continue
+            seen.add(stem)
+            vs = [load_controller(g) for g in files if g.name.startswith(stem + "-vertex")]
+            K = ScheduledController([(float(np.ravel(v.meta["theta"])[0]), v) for v in vs])
+            rel = sorted(f"controllers/{g.name}" for g in files if g.name.startswith(stem + "-vertex"))
+            name = next(n for n, r in numbers.items() if sorted(r.get("saved") or []) == rel)
+            out.append((name, _family(name, vs[0]), K))
+        else:
+            K = load_controller(f)
+            name = next(n for n, r in numbers.items() if r.get("saved") == f"controllers/{f.name}")
+            out.append((name, _family(name, K), K))
+    return out
+
+
+def test_every_saved_controllers_curving_by_a_second_path(files, numbers):
+    """The committed steady-curving numbers of every saved controller (the scorecard's K q = F
+    equilibrium) against the final value of the reloaded closed loop's first-order system in
+    a 1 km curve (workbench.timedomain.steady_curve), at every stable study speed: 1e-6
+    relative (two linear solves of one equilibrium; the worst-conditioned closed loops, the
+    high-order single-speed laws, lose about 8 digits)."""
+    from workbench.timedomain import steady_curve
+    checked = 0
+    for name, fam, K in _saved_laws(files, numbers):
+        for row in numbers[name]["speeds"]:
+            if not row["stable"] or not row.get("curving_yR_m2"):
+                continue
+            c = steady_curve(dict(fam, controller=K), row["speed_m_s"], 1000.0)
+            for s, want in row["curving_yR_m2"].items():
+                assert c.yR_m2[s] == pytest.approx(want, rel=1e-6), (name, row["speed_m_s"], s)
+            checked += 1
+    assert checked >= 30

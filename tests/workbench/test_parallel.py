@@ -163,3 +163,22 @@ def test_progress_counts_finished_tasks(client, capsys):
         ex.map(_square_after, [(k, 0.0) for k in range(5)], label="t", progress=True)
     err = capsys.readouterr().err
     assert "100.0%" in err
+
+
+def test_ctrl_c_cancels_the_outstanding_futures(client, monkeypatch):
+    """A KeyboardInterrupt while results arrive (raised here by the progress bar at the first
+    finished task) reaches the caller, and the tasks not yet finished are cancelled: none is
+    left processing on the workers within 5 s."""
+    import workbench.parallel as par
+
+    def interrupt(self, n=1):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(par.Progress, "update", interrupt)
+    items = [(k, 0.0 if k == 0 else 3.0) for k in range(6)]
+    with pytest.raises(KeyboardInterrupt):
+        Executor(client).map(_square_after, items, pure=False)
+    t0 = time.perf_counter()
+    while any(client.processing().values()) and time.perf_counter() - t0 < 5.0:
+        time.sleep(0.1)
+    assert not any(client.processing().values())
+    assert time.perf_counter() - t0 < 3.0              # cancelled, not run to the end

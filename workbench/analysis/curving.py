@@ -206,12 +206,16 @@ def steady_curving(family, speeds) -> SteadyCurving:
     yR = {s: np.empty(len(V)) for s in sfx}
     phiR = {s: np.empty(len(V)) for s in sfx}
     K = model.K
-    cond = np.linalg.cond(K)
+    # equilibrated (rows and columns scaled to unit largest entry): a closed controller's
+    # states come in their own units, and conditioning must not depend on units
+    Dr, Dc = _equilibrate(K)
+    Ks = Dr[:, None] * K * Dc[None, :]
+    cond = np.linalg.cond(Ks)
     if not np.isfinite(cond) or cond > 1e14:
         raise ModelError("steady curving has no unique equilibrium: the static stiffness K is "
                          "singular (no lateral guidance, e.g. an RIW truck with K_L = 0)")
     for i, v in enumerate(V):
-        q = np.linalg.solve(K, curving_loads(model, v, 1.0))
+        q = Dc * np.linalg.solve(Ks, Dr * curving_loads(model, v, 1.0))
         for s in sfx:
             yR[s][i] = q[model.dofs.index(f"y_b{s}")]
             phiR[s][i] = q[model.dofs.index(f"phi_b{s}")]
@@ -221,6 +225,18 @@ def steady_curving(family, speeds) -> SteadyCurving:
         y_cf, phi_cf = closed_form_lmo(p, V, model.config["truck"], g.get("D1", 0.0), g.get("D7", 0.0))
         cf = {"y_b_R_m2": y_cf, "phi_b_R_m": phi_cf}
     return SteadyCurving(V, sfx, yR, phiR, ymax, cf)
+
+
+def _equilibrate(K, sweeps: int = 3):
+    """Row and column scalings (powers of 2, exact) that bring every row and column of K to a
+    largest entry of about 1; a zero row or column keeps scale 1 (and stays singular)."""
+    Dr, Dc = np.ones(K.shape[0]), np.ones(K.shape[1])
+    for _ in range(sweeps):
+        r = np.abs(Dr[:, None] * K * Dc[None, :]).max(axis=1)
+        Dr = Dr * np.where(r > 0, 2.0 ** -np.round(np.log2(np.where(r > 0, r, 1.0))), 1.0)
+        c = np.abs(Dr[:, None] * K * Dc[None, :]).max(axis=0)
+        Dc = Dc * np.where(c > 0, 2.0 ** -np.round(np.log2(np.where(c > 0, c, 1.0))), 1.0)
+    return Dr, Dc
 
 
 def pure_rolling_yR(params) -> float:

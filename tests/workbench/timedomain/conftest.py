@@ -22,4 +22,18 @@ def saved():
     files = {"rpb_h2": "rc-rpb-h2-100-mph-order-18.mat", "lmo_h2": "rc-lmo-h2-100-mph-order-10.mat",
              "rpb_whole": "whole-range-fixed-rpb.mat", "lmo_whole": "whole-range-fixed-lmo.mat",
              "rpb_hinf": "rc-rpb-hinf-100-mph-order-46.mat", "rpb_lqg": "rc-rpb-lqg-ltr-q-0.1-100-mph-order-26.mat"}
-    return {k: controllers.load_controller(SAVED / f) for k, f in files.items()}
+    out = {k: controllers.load_controller(SAVED / f) for k, f in files.items()}
+    out["rpb_steering"] = _steering(out)
+    return out
+
+
+def _steering(saved):
+    """The design study's RPB steering law, rebuilt from its saved scheduled base (the
+    steering path and separation at the study's corners)."""
+    from controllers.io import vertex_paths
+    from controllers.scheduled import ScheduledController
+    from workbench.steering import steering_law
+    vs = [controllers.load_controller(f) for f in vertex_paths(SAVED / "whole-range-scheduled-rpb.mat")]
+    base = ScheduledController([(float(K.meta["theta"][0]), K) for K in vs], name="scheduled")
+    fam = {"params": plants.presets.thesis_baseline(), "carbody": "rpb", "truck": "rc"}
+    return steering_law(base, fam, steer_hz=0.5, separate_hz=0.8)

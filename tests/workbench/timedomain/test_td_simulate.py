@@ -32,6 +32,7 @@ def _loops(params, saved):
             "rpb eps(1,0,0)": closed_loop(_fam(params, "rpb", eps=(1, 0, 0))),
             "rpb H2": closed_loop(_fam(params, "rpb"), saved["rpb_h2"]),
             "rpb whole-range": closed_loop(_fam(params, "rpb"), saved["rpb_whole"]),
+            "rpb steering": closed_loop(_fam(params, "rpb"), saved["rpb_steering"]),
             "lmo passive": closed_loop(_fam(params, "lmo")),
             "lmo eps(1,1,1)": closed_loop(_fam(params, "lmo", eps=(1, 1, 1))),
             "lmo H2": closed_loop(_fam(params, "lmo"), saved["lmo_h2"])}
@@ -147,7 +148,7 @@ def test_curve_entry_settles_at_steady_curving(params, saved):
     """A run into a long arc ends at steady_curving's y_b·R to 1e-6 relative (the arc is
     long enough that the slowest pole excited, |Re λ| ≥ 0.12 1/s for these loops, has decayed
     by more than e^-20)."""
-    for name in ("rpb passive", "rpb whole-range"):
+    for name in ("rpb passive", "rpb whole-range", "rpb steering"):
         loop = _loops(params, saved)[name]
         trk = T.curve_track(1000.0, transition_m=100.0, arc_m=8000.0, lead_out_m=0.0)
         h = simulate(loop, trk, V100)
@@ -228,7 +229,7 @@ def _pade_reference(loop, trk, V, dt, outputs, pade_order=10):
     return t_grid, np.atleast_2d(r.outputs), ax_names
 
 
-@pytest.mark.parametrize("name", ["rpb passive", "rpb H2", "lmo eps(1,1,1)"])
+@pytest.mark.parametrize("name", ["rpb passive", "rpb H2", "lmo eps(1,1,1)", "rpb steering"])
 def test_curve_entry_agrees_with_lsim_of_the_pade_state_space(params, saved, name):
     """The curve entry's y_b per truck (and the LMO's) from the exact-delay run agrees with
     python-control's lsim of the Padé-delayed state space within 1 % of its peak (Padé

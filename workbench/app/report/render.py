@@ -183,9 +183,31 @@ def _curving_figure(design, model, study):
     loop = closed_loop(design.family)
     stable = {design.name: np.linalg.eigvals(loop.system_matrices(Vc)).real.max(axis=-1) <= UNSTABLE_TOL}
     target = pure_rolling_yR(model.params) if model.config["truck"] == "rc" else None
-    return plotting.plot_curving({design.name: steady_curving(loop if loop.scheduled else model, Vc)}, stable=stable,
+    return plotting.plot_curving({design.name: _curving_over(loop if loop.scheduled else model, Vc)}, stable=stable,
                                  reference=ref, closed_form=thesis_law and model.config["carbody"] == "lmo",
                                  pure_rolling=target, title=f"{design.name}: steady curving error")
+
+
+def _curving_over(loop_or_model, V):
+    """steady_curving over the figure's speeds; where the closed loop has no equilibrium at a
+    speed (a singular static stiffness, e.g. a law cancelling the guidance there) that speed
+    is NaN — not drawn — instead of the figure failing."""
+    from plants import ModelError
+    from workbench.analysis.curving import SteadyCurving
+    try:
+        return steady_curving(loop_or_model, V)
+    except ModelError:
+        pass
+    parts = []
+    for v in V:
+        try:
+            parts.append(steady_curving(loop_or_model, [v]))
+        except ModelError:
+            parts.append(None)
+    ok = next(c for c in parts if c is not None)
+    col = lambda key, s: np.array([np.nan if c is None else getattr(c, key)[s][0] for c in parts])
+    return SteadyCurving(np.asarray(V, float), ok.trucks, {s: col("yR", s) for s in ok.trucks},
+                         {s: col("phiR", s) for s in ok.trucks}, {s: col("y_max_R", s) for s in ok.trucks}, None)
 
 
 def hunting_branches(rl, model, *, n=4, max_hz=20.0):
