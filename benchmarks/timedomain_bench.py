@@ -39,7 +39,7 @@ def main():
     fam = {"params": p, "carbody": "rpb"}
     track = T.random_track(spectrum("erri-low"), 50.0 + V * DURATION, band_m=(3.0, 150.0), seed=1)
     # (a)
-    loop = closed_loop(fam, controllers.load_controller(SAVED / "rc-rpb-h2-100-mph-order-18.mat"))
+    loop = closed_loop(fam, controllers.load_controller(SAVED / "rc-rpb-h2-100-mph-order-31-wash-out-0.05-hz.mat"))
     t_sim, _ = best(lambda: simulate(loop, track, V, duration_s=DURATION, dt_s=DT))
     core = _Core(loop.model(V), V, None, Limits(), False)
     n = int(round(DURATION / DT)) + 1
@@ -55,7 +55,7 @@ def main():
           f"scipy.signal.dlsim {t_dlsim:.3f} s; ratio simulate/dlsim {t_sim / t_dlsim:.2f} (target ≤ 2), "
           f"loop/dlsim {t_loop / t_dlsim:.2f}")
     # (b)
-    hinf = closed_loop(fam, controllers.load_controller(SAVED / "rc-rpb-hinf-100-mph-order-46.mat"))
+    hinf = closed_loop(fam, controllers.load_controller(SAVED / "rc-rpb-hinf-100-mph-order-59-wash-out-0.05-hz.mat"))
     lim = Limits(ActuatorLimits(torque_n_m=2.0e4, torque_rate_n_m_s=2.0e6), flange=FlangeContact())
     t0 = time.perf_counter()
     h = simulate(hinf, track, V, duration_s=DURATION, dt_s=DT, limits=lim)

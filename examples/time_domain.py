@@ -23,7 +23,7 @@ cases = {
     "passive": (vehicle, None),
     "thesis law ε=(1,0,0)": (dict(vehicle, eps=(1.0, 0.0, 0.0)), None),
     "thesis law ε=(1,1,1)": (dict(vehicle, eps=(1.0, 1.0, 1.0)), None),
-    "H2 (100 mph design)": (vehicle, controllers.load_controller(SAVED / "rc-rpb-h2-100-mph-order-18.mat")),
+    "H2 (100 mph design)": (vehicle, controllers.load_controller(SAVED / "rc-rpb-h2-100-mph-order-31-wash-out-0.05-hz.mat")),
     "whole-range fixed": (vehicle, controllers.load_controller(SAVED / "whole-range-fixed-rpb.mat")),
 }
 curve = curve_track(1000.0, transition_m=100.0, arc_m=400.0)

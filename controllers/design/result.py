@@ -112,7 +112,9 @@ class Design:
         if "pure_rolling" in says:
             pr = i["pure_rolling"]
             out.append(f"steering path on {i['base']!r} (steer {g(i['steer_hz'], 3)} Hz, separation "
-                       f"{g(i['separate_hz'], 3)} Hz of {', '.join(i['separate']) or 'nothing'}): steady y_b·R = r₀h/α "
+                       f"{g(i['separate_hz'], 3)} Hz of {', '.join(i['separate']) or 'nothing'}"
+                       + (f"; base output × {i['trim']:g}" if i.get("trim", 1.0) != 1.0 else "")
+                       + "): steady y_b·R = r₀h/α "
                        f"= {g(pr['target_yR_m2'], 4)} m² on every truck at {len(pr['speeds_m_s'])} speeds "
                        f"{g(min(pr['speeds_m_s']), 3)}–{g(max(pr['speeds_m_s']), 4)} m/s, re-checked on the closed "
                        f"loop (worst departure {g(pr['worst_departure'], 2)})")

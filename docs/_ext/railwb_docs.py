@@ -208,7 +208,8 @@ KEY_DOCS = {
     "controllers.zeta_min": ("number > 0", "—", None, "least damping ratio asked of the fixed law"),
     "controllers.schedule_range": ("[low, high] speeds", "speed", None, "speed range of the LPV schedule"),
     "controllers.trim": ("number in (0, 1]", "—", None,
-                         "scale of the synthesised output (a trimmed law is certified by `certify`, not by the synthesis)"),
+                         "scale of the synthesised output (a trimmed law is certified by `certify`, not by the synthesis); "
+                         "`steering`: of the base law's output"),
     "controllers.base": ("name of an earlier controller table", "—", "(required)",
                          "steering: the whole-range law the steering path is added to (same model)"),
     "controllers.steer_hz": ("frequency", "Hz (or with a unit)", f"{_steer.DEFAULT_STEER_HZ:g}",

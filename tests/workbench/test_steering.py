@@ -110,24 +110,23 @@ def test_steering_laws_are_stable_over_the_whole_range(laws, p):
 
 
 def test_passive_and_washed_out_laws_keep_passive_curving(p):
-    """Two paths agree for a law without a steering path (the passive RPB's y_b·R), and a
-    single-speed H2 law washed out at 0.05 Hz (no gain at DC) curves exactly like the passive
-    vehicle (1e-9), which the unwashed law does not (it is 5× off)."""
+    """Two paths agree for a law without a steering path (the passive RPB's y_b·R in a curve
+    to the other side), and the thesis's relative steering ε = (1, 1, 1) on the LMO (4.4×
+    passive's curving at 100 mph, Table 10-1's degradation) washed out at 0.05 Hz (no gain at
+    DC) curves exactly like the passive vehicle (1e-9)."""
     fam = _bare(p, "rpb")
     ref = steady_curving(fam, [44.704])
     c = steady_curve(fam, 44.704, -800.0)
     for s in ref.trucks:
         assert c.yR_m2[s] == pytest.approx(ref.yR[s][0], rel=1e-9)
-    K = load_controller(SAVED / "rc-rpb-h2-100-mph-order-18.mat")
+    lmo = _bare(p, "lmo")
+    K = load_controller(SAVED / "rc-lmo-steering-eps-1-1-1.mat")
     A, B, C, D = washout_matrices(K.A, K.B, K.C, K.D, 0.05)
     Kw = ct.ss(A, B, C, D, inputs=list(K.input_labels), outputs=list(K.output_labels), name="washed")
-    # zero at DC analytically; numerically the H2 law's own conditioning (‖A_K⁻¹‖ large) leaves 2e-10
-    assert np.abs(Kw.dcgain()).max() <= 1e-8 * np.abs(Kw(1j * 1e3)).max()
-    got = steady_curving(dict(fam, controller=Kw), [44.704])
-    raw = steady_curving(dict(fam, controller=K), [44.704])
-    for s in ref.trucks:
-        assert got.yR[s][0] == pytest.approx(ref.yR[s][0], rel=1e-9)
-    assert max(abs(raw.yR[s][0] / ref.yR[s][0]) for s in ref.trucks) > 5
+    assert np.abs(Kw.dcgain()).max() <= 1e-12 * np.abs(Kw(1j * 1e3)).max()
+    passive = steady_curving(lmo, [44.704]).yR[""][0]
+    assert steady_curving(dict(lmo, controller=Kw), [44.704]).yR[""][0] == pytest.approx(passive, rel=1e-9)
+    assert steady_curving(dict(lmo, controller=K), [44.704]).yR[""][0] / passive > 4
 
 
 def test_what_cannot_steer_is_refused(p):

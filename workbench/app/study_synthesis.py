@@ -26,7 +26,7 @@ METHOD_KEYS = {
     "file": ("file",),
     "fixed": ("sensors", "washout_hz", "rolloff_hz", "lead", "tune_range", "design_speeds", "zeta_min"),
     "scheduled": ("sensors", "schedule_range", "trim"),
-    "steering": ("base", "steer_hz", "separate_hz", "separate", "fade"),
+    "steering": ("base", "steer_hz", "separate_hz", "separate", "fade", "trim"),
 }
 
 
@@ -174,6 +174,11 @@ def _parse_steering(c, where, path):
         if not isinstance(v, list) or any(x not in SEPARATED for x in v):
             raise _err(where, f"{path}.separate", f"expected a list of some of {list(SEPARATED)}, got {v!r}")
         values["separate"] = tuple(v)
+    if "trim" in c:
+        v = c["trim"]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 1:
+            raise _err(where, f"{path}.trim", f"expected a number in (0, 1] (scale of the base law's output), got {v!r}")
+        values["trim"] = float(v)
     if "fade" in c:
         if not isinstance(c["fade"], bool):
             raise _err(where, f"{path}.fade", f"expected true or false, got {c['fade']!r}")
@@ -188,7 +193,7 @@ def steering(values, base, family):
     if base is None:
         raise ModelError(f"base = {values['base']!r}: no earlier controller table of that name designs a law for "
                          "this model; put the steering table after it")
-    opts = {k: values[k] for k in ("steer_hz", "separate_hz", "separate", "fade") if k in values}
+    opts = {k: values[k] for k in ("steer_hz", "separate_hz", "separate", "fade", "trim") if k in values}
     d = steering_design(base, family, **opts)
     return d, d.name
 

@@ -23,7 +23,7 @@ PURE_ROLLING_TOL = 1e-6
 
 
 def steering_design(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFAULT_SEPARATE_HZ,
-                    separate=SEPARATED, fade=True, name=None) -> Design:
+                    separate=SEPARATED, fade=True, trim=1.0, name=None) -> Design:
     """``base`` (a :class:`controllers.design.Design`) with a steering path to pure rolling.
 
     Parameters
@@ -32,7 +32,7 @@ def steering_design(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFA
         The feedback law (a whole-range fixed or scheduled design).
     family : mapping
         The bare vehicle (``params``, ``carbody``, ``truck`` = 'rc', ``yaw_secondary``).
-    steer_hz, separate_hz, separate, fade
+    steer_hz, separate_hz, separate, fade, trim
         As for :func:`workbench.steering.law.steering_law`.
     name : str, optional
         Default: ``"<base name> + steering"``.
@@ -53,7 +53,7 @@ def steering_design(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFA
     """
     bare = {k: family[k] for k in ("params", "carbody", "truck", "yaw_secondary") if k in family}
     label = name or f"{base.name} + steering"
-    K = steering_law(base, bare, steer_hz=steer_hz, separate_hz=separate_hz, separate=separate, fade=fade,
+    K = steering_law(base, bare, steer_hz=steer_hz, separate_hz=separate_hz, separate=separate, fade=fade, trim=trim,
                      name=re.sub(r"[^0-9A-Za-z_]+", "_", label).strip("_") or "steering")
     target = K.meta["pure_rolling_yR_m2"]
     sc = steady_curving(dict(bare, controller=K), list(CHECK_SPEEDS_M_S))
@@ -65,6 +65,7 @@ def steering_design(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFA
     info = {"solver": "closed form (quasi-static torques)", "status": "pure rolling re-checked",
             "base": base.name, "base_method": base.method, "steer_hz": K.meta["steer_hz"],
             "separate_hz": K.meta["separate_hz"], "separate": K.meta["separate"], "fade": K.meta["fade"],
+            "trim": K.meta["trim"],
             "steering_gain_per_estimate": K.meta["steering_gain_per_estimate"],
             "pure_rolling": {"target_yR_m2": target, "speeds_m_s": [float(v) for v in CHECK_SPEEDS_M_S],
                              "ratio": ratio, "worst_departure": float(worst)}}

@@ -107,7 +107,7 @@ def _measurements(carbody, params):
 
 
 def steering_law(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFAULT_SEPARATE_HZ,
-                 separate=SEPARATED, separate_order=2, fade=True, name=None, schedule_range=None):
+                 separate=SEPARATED, separate_order=2, fade=True, trim=1.0, name=None, schedule_range=None):
     """The feedback law ``base`` with a steering path to pure rolling (module docstring).
 
     Parameters
@@ -128,6 +128,11 @@ def steering_law(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFAULT
         thesis RC-LMO the cant-deficiency part is what keeps the transition's peak near
         passive's, and what costs ride and phase margin (it feeds the carbody
         accelerometer to the feedback law at ``separate_hz``).
+    separate_order : int
+        Even order of the separation's Butterworth low-passes (default 2).
+    trim : float
+        Scale of the base law's output, in (0, 1] (default 1): the base is left as designed
+        otherwise (its gains at every frequency scaled, the steering path not).
     fade : bool
         For a scheduled base: scale the curvature part of the separation by (1 − θ/θ_lo),
         affine in θ = 1/V, so it vanishes at the schedule's lowest speed (default True;
@@ -145,6 +150,7 @@ def steering_law(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFAULT
         and the speed (LMO); ``meta`` holds the steering gains and corners.
     """
     fs = validation.positive(steer_hz, "steer_hz", "Hz")
+    tr = validation.number(trim, "trim", lo=0.0, hi=1.0, lo_open=True, hi_open=False)
     sep = tuple(separate)
     unknown = [x for x in sep if x not in SEPARATED]
     if unknown:
@@ -217,6 +223,7 @@ def steering_law(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFAULT
         nk = Ak.shape[0] if Ak.size else 0
         Ak, Bk, Ck = (Ak.reshape(nk, nk), Bk.reshape(nk, len(y_names)), Ck.reshape(len(acts), nk))
         Dk = Dk.reshape(len(acts), len(y_names))
+        Ck, Dk = tr * Ck, tr * Dk                      # the base law's output trimmed
         Ms, Mc = (np.array([select(row) * (theta ** power) for row, power in meas[k]]) for k in ("steer", "separate"))
         if theta_fade:                                 # affine in θ: 1 at V = ∞, 0 at the lowest vertex
             Mc[0] *= max(0.0, 1.0 - theta / theta_fade)
@@ -238,7 +245,7 @@ def steering_law(base, family, *, steer_hz=DEFAULT_STEER_HZ, separate_hz=DEFAULT
     states += [f"sep_{g}{i}" for g in gyros for i in (1, 2)]
     states += [f"steer_{k}{i}" for k in ("kappa", "a") for i in (1, 2)]
     label = name or f"{getattr(base, 'name', None) or 'feedback'} + steering"
-    meta = {"method": "steering", "steer_hz": fs, "separate_hz": fc, "separate": list(sep),
+    meta = {"method": "steering", "steer_hz": fs, "separate_hz": fc, "separate": list(sep), "trim": tr,
             "fade": bool(theta_fade),
             "steering_gain_per_estimate": {a: {"kappa_n_m_m": float(G[i, 0]), "cant_deficiency_n_m_s2_m": float(G[i, 1])}
                                            for i, a in enumerate(acts)},

@@ -19,9 +19,9 @@ def params():
 @pytest.fixture(scope="session")
 def saved():
     """The design study's saved controllers by short name."""
-    files = {"rpb_h2": "rc-rpb-h2-100-mph-order-18.mat", "lmo_h2": "rc-lmo-h2-100-mph-order-10.mat",
+    files = {"rpb_h2": "rc-rpb-h2-100-mph-order-31-wash-out-0.05-hz.mat", "lmo_h2": "rc-lmo-h2-100-mph-order-16-wash-out-0.05-hz.mat",
              "rpb_whole": "whole-range-fixed-rpb.mat", "lmo_whole": "whole-range-fixed-lmo.mat",
-             "rpb_hinf": "rc-rpb-hinf-100-mph-order-46.mat", "rpb_lqg": "rc-rpb-lqg-ltr-q-0.1-100-mph-order-26.mat"}
+             "rpb_hinf": "rc-rpb-hinf-100-mph-order-59-wash-out-0.05-hz.mat", "rpb_lqg": "rc-rpb-lqg-ltr-q-0.1-100-mph-order-39-wash-out-0.05-hz.mat"}
     out = {k: controllers.load_controller(SAVED / f) for k, f in files.items()}
     out["rpb_steering"] = _steering(out)
     return out

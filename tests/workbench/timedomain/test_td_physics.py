@@ -204,7 +204,7 @@ def test_massless_node_velocity_is_the_derivative_of_its_position():
     gyros/accelerometers on a curve), the velocity map q̇ = Cv x + Dv d equals the time
     derivative of q = Cq x, i.e. Cq (A x + B d), for random x and d (1e-10)."""
     import controllers
-    K = controllers.load_controller("reports/designs/controllers/rc-rpb-h2-100-mph-order-18.mat")
+    K = controllers.load_controller("reports/designs/controllers/rc-rpb-h2-100-mph-order-31-wash-out-0.05-hz.mat")
     model = closed_loop(_fam(), K).model(V100)
     rng = np.random.default_rng(0)
     F = rng.standard_normal((model.n_dof, 3)) * 1e4

@@ -52,9 +52,11 @@ PURE_ROLLING_FACTOR = 1.05
 #: the workbench cites; a user with one compares the table's peak torque with it).
 TORQUE_REFERENCE = (1.0, 0.0, 0.0)
 WHY["steering"] = ("Why: the steering path (quasi-static torques to pure rolling, low-passed curvature and "
-                   "cant-deficiency estimates) is added to the base law without re-tuning it; the separation that "
-                   "keeps the base law from fighting the transition feeds low-passed curve estimates to it, which "
-                   "costs damping, ride and phase margin as its corner rises (the study file's `separate_hz`).")
+                   "cant-deficiency estimates) is added to the base law without re-tuning it, so the base law's own "
+                   "misses stay; the separation that keeps the base law from fighting a transition feeds low-passed "
+                   "curve estimates to it, which costs damping, ride and phase margin as its corner rises (the study "
+                   "file's `separate_hz`); without it (`separate = []`) the transition's peak is the base law's own "
+                   "transient, shortened by the steering torque, not removed.")
 _HOW = {"common": "common Lyapunov matrix (vertex LMIs)", "affine": "Lyapunov matrix affine in 1/V (vertex LMIs)",
         "piecewise": "Lyapunov matrix piecewise affine in 1/V (Lyapunov equations, no SDP)"}
 
