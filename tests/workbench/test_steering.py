@@ -148,3 +148,37 @@ def test_what_cannot_steer_is_refused(p):
         quasi_static(dict(_bare(p, "lmo"), eps=(1, 0, 0)))
     with pytest.raises(ValueError, match="steer_hz"):
         steering_law(K, _bare(p, "lmo"), steer_hz=0.0)
+
+
+def _study(steering):
+    from workbench.app.study import parse_study
+    doc = {"study": {"speeds": ["100 mph"]},
+           "models": [{"carbody": "lmo", "truck": "rc"}],
+           "controllers": [{"type": "file", "name": "base", "file": str(SAVED / "whole-range-fixed-lmo.mat")},
+                           dict({"type": "steering", "name": "steer"}, **steering)]}
+    return parse_study(doc, "<test>")
+
+
+@pytest.mark.parametrize("table, says", [
+    ({}, "controllers[1].base: missing"),
+    ({"base": "nothing"}, "base = 'nothing': no earlier controller table"),
+    ({"base": "base", "separate": ["curvature", "speed"]}, "controllers[1].separate"),
+    ({"base": "base", "trim": 0}, "controllers[1].trim"),
+    ({"base": "base", "steer_hz": -1}, "controllers[1].steer_hz"),
+    ({"base": "base", "fade": "yes"}, "controllers[1].fade"),
+])
+def test_a_steering_table_with_bad_keys_is_one_error_naming_them(table, says):
+    from workbench.app.study_records import StudyError
+    with pytest.raises((StudyError, ModelError)) as e:
+        _study(table)
+    assert says in str(e.value), str(e.value)
+
+
+def test_a_steering_table_designs_the_law_at_pure_rolling():
+    """The study's steering design on the saved fixed LMO law: method 'steering', pure
+    rolling re-checked (its facts say so), the steering path's corner as given."""
+    st = _study({"base": "base", "steer_hz": "0.4 Hz", "separate": []})
+    d = next(x for x in st.designs if x.name.endswith("steer"))
+    assert d.synthesis.method == "steering" and d.synthesis.info["steer_hz"] == pytest.approx(0.4)
+    assert d.synthesis.info["pure_rolling"]["worst_departure"] <= 1e-6
+    assert any("steady y_b·R = r₀h/α" in f for f in d.synthesis.facts())
