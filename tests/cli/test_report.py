@@ -270,8 +270,10 @@ def undesigned_default_study(tmp_path_factory):
     return _thesis_laws_study(tmp_path_factory.mktemp("signals"))
 
 
-@pytest.mark.parametrize("sig,status,words", [(signal.SIGTERM, 143, "terminated (SIGTERM)"),
-                                               (signal.SIGINT, 130, "interrupted (SIGINT)")])
+@pytest.mark.parametrize("sig,status,words", [
+    # SIGTERM's status and words are also checked at start-up (test_startup_signals): slow here
+    pytest.param(signal.SIGTERM, 143, "terminated (SIGTERM)", marks=pytest.mark.slow),
+    (signal.SIGINT, 130, "interrupted (SIGINT)")])
 def test_signal_during_a_report_ends_with_one_line_and_leaves_nothing(tmp_path, undesigned_default_study, sig,
                                                                        status, words):
     """A real process: the signal arrives while the report is being computed (its
