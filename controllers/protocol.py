@@ -93,6 +93,16 @@ class FixedController:
         """The same ``system`` at every speed."""
         return self.system
 
+    def __reduce__(self):
+        # python-control's StateSpace does not pickle (#1162): the system travels as plain data
+        from .plain import system_to_plain
+        return (_fixed_from_plain, (system_to_plain(self.system), dict(self.meta)))
+
+
+def _fixed_from_plain(system, meta):
+    from .plain import system_from_plain
+    return FixedController(system_from_plain(system), meta)
+
 
 def _design_meta(obj) -> dict:
     """Meta of a :class:`controllers.design.Design` (its method and design speed(s))."""

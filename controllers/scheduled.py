@@ -103,3 +103,15 @@ class ScheduledController:
                      states=list(K1.state_labels), name=self.name)
 
     at = __call__
+
+    def __reduce__(self):
+        # python-control's StateSpace does not pickle (#1162): the vertices travel as plain data
+        from .plain import system_to_plain
+        return (_scheduled_from_plain, ([(t, system_to_plain(K)) for t, K in zip(self.theta, self.vertices)],
+                                        self.name, self.outside, dict(self.meta)))
+
+
+def _scheduled_from_plain(vertices, name, outside, meta):
+    from .plain import system_from_plain
+    return ScheduledController([(t, system_from_plain(d)) for t, d in vertices], name=name, outside=outside,
+                               meta=meta)

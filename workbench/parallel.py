@@ -81,7 +81,7 @@ class Executor:
         """
         return self.client is not None
 
-    def map(self, fn, items, *, label: str = "", progress=None, pure: bool = True) -> list:
+    def map(self, fn, items, *, label: str = "", progress=None, pure: bool = True, stop=None) -> list:
         """``[fn(item) for item in items]``, each item a task when distributed.
 
         Parameters
@@ -96,11 +96,15 @@ class Executor:
             Show the bar (None: only on a terminal); it counts finished tasks.
         pure : bool
             Passed to dask: identical tasks may share one result.
+        stop : callable, optional
+            ``stop(result)`` true for a result after which the rest is not needed (a study
+            error): serially the work stops there and the list ends with it; distributed, every
+            task runs and the caller takes the first such result in order — the same one.
 
         Returns
         -------
         list
-            The results in the order of ``items``.
+            The results in the order of ``items`` (serially, up to the first ``stop``).
         """
         items = list(items)
         with Progress(len(items), label, enabled=progress) as bar:
@@ -109,6 +113,8 @@ class Executor:
                 for it in items:
                     out.append(fn(it))
                     bar.update()
+                    if stop is not None and stop(out[-1]):
+                        break
                 return out
             from distributed import as_completed
             futures = self.client.map(fn, items, retries=RETRIES, pure=pure)
@@ -197,7 +203,7 @@ def current() -> Executor:
     return getattr(_state, "executor", None) or Executor()
 
 
-def pmap(fn, items, *, label: str = "", progress=None) -> list:
+def pmap(fn, items, *, label: str = "", progress=None, stop=None) -> list:
     """``current().map(fn, items)``: what analyses call.
 
     Parameters
@@ -206,12 +212,14 @@ def pmap(fn, items, *, label: str = "", progress=None) -> list:
     items : iterable
     label : str
     progress : bool, optional
+    stop : callable, optional
+        See :meth:`Executor.map`.
 
     Returns
     -------
     list
     """
-    return current().map(fn, items, label=label, progress=progress)
+    return current().map(fn, items, label=label, progress=progress, stop=stop)
 
 
 def _threads(_):

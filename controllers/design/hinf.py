@@ -15,7 +15,10 @@
 """
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
+import os
+import signal
 import time
 
 import control as ct
@@ -48,14 +51,58 @@ def _child(conn, name, args, kwargs):
         conn.close()
 
 
+class _Child:
+    """The SLICOT call's child process: a ``multiprocessing`` fork, or — in a daemonic
+    process (a dask worker), which ``multiprocessing`` does not let have children — a
+    plain ``os.fork`` that runs the same function and ends with ``os._exit``."""
+
+    def __init__(self, ctx, conn, name, args, kwargs):
+        self.proc = self.pid = None
+        if not mp.current_process().daemon:
+            self.proc = ctx.Process(target=_child, args=(conn, name, args, kwargs), daemon=True)
+            self.proc.start()
+            return
+        pid = os.fork()
+        if pid == 0:                                    # the child: never returns
+            try:
+                _child(conn, name, args, kwargs)
+            finally:
+                os._exit(0)
+        self.pid = pid
+
+    def terminate(self):
+        if self.proc is not None:
+            self.proc.terminate()
+            return
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(self.pid, signal.SIGTERM)
+
+    def join(self, timeout):
+        if self.proc is not None:
+            self.proc.join(timeout)
+            return
+        end = time.monotonic() + timeout
+        while True:                                     # reap it (no zombie); kill it if it lingers
+            try:
+                if os.waitpid(self.pid, os.WNOHANG)[0] != 0:
+                    return
+            except ChildProcessError:                   # already reaped
+                return
+            if time.monotonic() > end:
+                with contextlib.suppress(ProcessLookupError, ChildProcessError):
+                    os.kill(self.pid, signal.SIGKILL)
+                    os.waitpid(self.pid, 0)
+                return
+            time.sleep(0.005)
+
+
 def run_slicot(name, *args, time_limit_s: float = 60.0, advice: str = "raise time_limit_s", **kwargs):
     """Call ``slycot.<name>(*args)`` in a child process; kill it after ``time_limit_s``
     (``advice``: what the time-out message tells the caller to do — only options it has)."""
     time_limit_s = validation.number(time_limit_s, "time_limit_s", unit="s", lo=0, hi=86400, hi_open=False)
     ctx = mp.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(child, name, args, kwargs), daemon=True)
-    proc.start()
+    proc = _Child(ctx, child, name, args, kwargs)
     child.close()
     if not parent.poll(time_limit_s):
         proc.terminate()

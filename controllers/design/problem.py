@@ -149,10 +149,18 @@ class DesignProblem:
 
     def at(self, speed) -> "DesignProblem":
         """The same problem at another speed."""
-        return DesignProblem(self.params, **self.config, speed=speed, actuators=self.actuators,
-                             sensors=self.sensors, noise=self.noise_asd, weights=self.weights,
-                             actuator_lag=self.actuator_lag, roughness=self.roughness,
-                             delay_bandwidth_hz=self.delay_bandwidth_hz)
+        return DesignProblem(**{**self._arguments(), "speed": speed})
+
+    def __reduce__(self):
+        # its plant is a StateSpace (which does not pickle, python-control #1162): the problem
+        # travels by its arguments and is rebuilt — the same arithmetic gives the same plant
+        return (_problem_from_arguments, (self._arguments(),))
+
+    def _arguments(self) -> dict:
+        return dict(params=self.params, **self.config, speed=self.speed, actuators=self.actuators,
+                    sensors=self.sensors, noise=self.noise_asd, weights=self.weights,
+                    actuator_lag=self.actuator_lag, roughness=self.roughness,
+                    delay_bandwidth_hz=self.delay_bandwidth_hz)
 
     def to_dict(self) -> dict:
         """The problem as plain data: configuration, ``speed_m_s`` (m/s), actuators, sensors, noise ASDs, weights with units, actuator lag, ``roughness_m`` (m), ``delay_bandwidth_hz`` (Hz), number of states and the partition."""
@@ -325,3 +333,7 @@ class DesignProblem:
         A, B, C, D = (np.asarray(x) for x in (self.plant.A, self.plant.B, self.plant.C, self.plant.D))
         nw, nz = p["nw"], p["nz"]
         return (A, B[:, :nw], B[:, nw:], C[:nz], C[nz:], D[:nz, :nw], D[:nz, nw:], D[nz:, :nw], D[nz:, nw:])
+
+
+def _problem_from_arguments(arguments):
+    return DesignProblem(**arguments)

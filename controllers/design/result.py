@@ -50,6 +50,13 @@ class Design:
         if not self.name:
             object.__setattr__(self, "name", self.method)
 
+    def __reduce__(self):
+        # python-control's StateSpace does not pickle (#1162): the controller travels as plain
+        # data (controllers.plain), the problem by its arguments; a synthesis can be a task
+        from ..plain import maybe_plain
+        return (_design_from_plain, (maybe_plain(self.controller), self.method, self.problem, self.info,
+                                     self.implementable, self.name))
+
     @property
     def speed_m_s(self):
         """The design speed, m/s (None for a law without a design problem)."""
@@ -143,3 +150,8 @@ class Design:
             raise ModelError(f"{path}: is a directory; give a file name in it, e.g. {Path(path) / (self.method + '.mat')}")
         cfg = self.problem.config if self.problem is not None else dict(self.info.get("vehicle") or {})
         return save_controller(path, self.controller, method=self.method, speed_m_s=self.speed_m_s, **cfg)
+
+
+def _design_from_plain(controller, method, problem, info, implementable, name):
+    from ..plain import from_maybe_plain
+    return Design(from_maybe_plain(controller), method, problem, info, implementable, name)

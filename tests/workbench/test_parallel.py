@@ -182,3 +182,50 @@ def test_ctrl_c_cancels_the_outstanding_futures(client, monkeypatch):
         time.sleep(0.1)
     assert not any(client.processing().values())
     assert time.perf_counter() - t0 < 3.0              # cancelled, not run to the end
+
+
+def _synth_doc(controllers):
+    return {"study": {"name": "s", "title": "s", "speeds": ["100 mph"], "sections": ["stability"]},
+            "models": [{"carbody": "lmo", "truck": "rc"}], "controllers": controllers}
+
+
+def test_syntheses_are_tasks_and_the_same_bit_for_bit(client):
+    """Each designed controller of a study is synthesised as one task on the workers (the
+    task stream shows them); the designs that come back — controller matrices, names,
+    re-checked facts — equal the serial ones exactly."""
+    from workbench.app.study import parse_study
+    doc = _synth_doc([{"type": "none"}, {"type": "lqg", "ltr": 0.1, "reduce": 0.02},
+                      {"type": "h2", "reduce": 0.01}, {"type": "loop_shaping", "sensor": "dphi_rel"}])
+    serial = parse_study(doc, "s")
+    with distributed.get_task_stream(client) as ts, executor(client):
+        dist = parse_study(doc, "s")
+    ran = [t["key"] for t in ts.data]
+    assert sum("synthesis_task" in str(k) for k in ran) == 3, ran
+    assert [d.name for d in serial.designs] == [d.name for d in dist.designs]
+    for a, b in zip(serial.designs[1:], dist.designs[1:]):
+        Ka, Kb = a.synthesis.controller, b.synthesis.controller
+        for m in "ABCD":
+            assert np.array_equal(getattr(Ka, m), getattr(Kb, m)), (a.name, m)
+        assert list(Ka.input_labels) == list(Kb.input_labels) and a.synthesis.facts() == b.synthesis.facts()
+
+
+def test_a_synthesis_error_is_the_first_in_order_serially_and_on_workers(client, monkeypatch):
+    """Two tables that cannot be synthesised: the error names the first (its key path), on
+    the workers as serially; serially the work stops there (the later synthesis is not run)."""
+    from workbench.app import study_synthesis
+    from workbench.app.study import StudyError, parse_study
+    doc = _synth_doc([{"type": "none"}, {"type": "lqg", "sensors": ["gyro_nowhere"]},
+                      {"type": "h2", "sensors": ["accelerometer_nowhere"]}])
+    msgs = []
+    with executor(client):
+        with pytest.raises(StudyError) as e:
+            parse_study(doc, "s")
+    msgs.append(str(e.value))
+    calls = []
+    real = study_synthesis.synthesise
+    monkeypatch.setattr(study_synthesis, "synthesise", lambda *a, **k: calls.append(a[0]) or real(*a, **k))
+    with pytest.raises(StudyError) as e:
+        parse_study(doc, "s")
+    msgs.append(str(e.value))
+    assert msgs[0] == msgs[1] and "controllers[1]" in msgs[0] and "'gyro_nowhere'" in msgs[0], msgs
+    assert calls == ["lqg"]

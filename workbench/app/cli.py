@@ -25,9 +25,9 @@ from workbench.analysis.stability import stability_status
 def cmd_report(args):
     from workbench.app.report import ReportPathError, write_report
     from workbench.parallel import executor
-    study = _study(args)
     try:
-        with executor(args.scheduler if args.scheduler is not None else study.scheduler):
+        with executor(cs.scheduler_of(args)):            # the study's syntheses and its designs' analyses
+            study = _study(args)
             out = write_report(study, args.output, force=args.force,
                                progress=False if args.no_progress else None, timestamp=args.timestamp)
     except ReportPathError as exc:

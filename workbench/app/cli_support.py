@@ -138,6 +138,25 @@ def study_of(args):
     return load_study(args.study)
 
 
+def scheduler_of(args):
+    """The scheduler of a command that reads a study: ``--scheduler``, else the study file's
+    ``study.scheduler`` (read before the study, whose syntheses then run on it), else None
+    (``RAILWB_SCHEDULER`` or serial).  A malformed file or value is left to the study
+    reader, whose error names the key."""
+    if getattr(args, "scheduler", None) is not None:
+        return args.scheduler
+    if getattr(args, "study", None) is None:
+        return None
+    from plants.loading import read_toml
+    from workbench.parallel import scheduler_from
+    try:
+        value = (read_toml(args.study).get("study") or {}).get("scheduler")
+        scheduler_from(value)
+    except (ValueError, TypeError, OSError, AttributeError):
+        return None
+    return value
+
+
 def designs(study, which):
     """The designs chosen by ``--design`` (indices or names), all without it."""
     if which is None:

@@ -135,12 +135,10 @@ def _distinct(designs, paths, at, where):
     paths.append(at)
 
 
-def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44.704) -> list:
-    """Every model × controller whose ``trucks`` include the model's truck; designed
-    controllers are designed here, for each model (at ``design_speed``, default the
-    study's first speed)."""
-    specs = [_controller(c, where, f"controllers[{j}]", base_dir) for j, c in enumerate(ctrls)]
-    designs, paths = [], []
+def _slots(models, ctrls, specs, base, where):
+    """Every model × controller whose ``trucks`` and ``carbodies`` include the model's, in
+    the study's order: its paths, model, table, kind, values and vehicle (checked here)."""
+    out = []
     for i, m in enumerate(models):
         path = f"models[{i}]"
         mp = _model(m, where, path, base)
@@ -150,37 +148,74 @@ def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44
             if truck not in trucks or m.get("carbody", "lmo") not in c.get("carbodies", list(plants.CARBODIES)):
                 continue
             p = _vehicle(c["vehicle"], where, f"{cpath}.vehicle", mp) if "vehicle" in c else mp
-            synth, bound = None, False
-            if kind in synthesis.METHOD_KEYS:
-                fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
-                           yaw_secondary=m.get("yaw_secondary", "parallel"))
-                with _at(where, cpath):
-                    if kind == "steering":
-                        base_design = next((d.synthesis for d, at in zip(designs, paths)
-                                            if at.startswith(f"{path} ×") and d.synthesis is not None
-                                            and d.controller.get("name") == values["base"]), None)
-                        synth, label = synthesis.steering(values, base_design, fam)
-                    else:
-                        synth, label = synthesis.synthesise(kind, values, fam, default_speed,
-                                                            own_vehicle=p if "vehicle" in c else None)
-                bound = not synth.implementable
-                gp = gv = None
-                if not bound:
-                    fam["controller"] = synth
-            else:
-                with _at(where, cpath):
-                    p, gains, gp, gv, label = _build(kind, values, p)
-                fam = dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
-                           yaw_secondary=m.get("yaw_secondary", "parallel"), gains=gains)
-            with _at(where, path):
-                from workbench.closedloop import closed_loop
-                loop = closed_loop(fam)                      # validates the vehicle and the controller once
-                loop.model(default_speed)
-            mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
-                                      + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
-            designs.append(StudyDesign(f"{mname}, {c.get('name') or label}", fam, dict(m), dict(c), gp, gv,
-                                  synth, bound))
-            _distinct(designs, paths, f"{path} × {cpath}", where)
+            out.append({"path": path, "cpath": cpath, "m": m, "c": c, "kind": kind, "values": values, "p": p,
+                        "fam": dict(params=p, carbody=m.get("carbody", "lmo"), truck=truck,
+                                    yaw_secondary=m.get("yaw_secondary", "parallel"))})
+    return out
+
+
+def _synthesised(slots, jobs, task, where, label):
+    """Run ``task`` over ``jobs`` ((slot index, job) pairs) as units of work
+    (:mod:`workbench.parallel`); each slot gets its Design, label and family, the first
+    error in the study's order is raised with its key path, and each synthesis's warnings
+    are said again with it."""
+    import warnings
+
+    from workbench.app.study_tasks import failed
+    from workbench.parallel import pmap
+    if not jobs:
+        return
+    done = pmap(task, [j for _, j in jobs], label=label, progress=False, stop=failed)
+    for (k, _), (out, caught) in zip(jobs, done):
+        with _at(where, slots[k]["cpath"]):
+            for msg, cat in caught:
+                warnings.warn(msg, cat, stacklevel=2)
+            if out[0] == "error":
+                raise out[1]
+        slots[k]["synth"], slots[k]["label"], slots[k]["fam"] = out[1], out[2], out[3]
+
+
+def model_designs(models, ctrls, base, where, *, base_dir=None, default_speed=44.704) -> list:
+    """Every model × controller whose ``trucks`` include the model's truck; designed
+    controllers are designed here, for each model (at ``design_speed``, default the
+    study's first speed), each synthesis a unit of work (:mod:`workbench.parallel`; a
+    steering law after the base law it extends)."""
+    from workbench.app.study_tasks import steering_task, synthesis_task
+    specs = [_controller(c, where, f"controllers[{j}]", base_dir) for j, c in enumerate(ctrls)]
+    slots = _slots(models, ctrls, specs, base, where)
+    for s in slots:                                       # the thesis laws and gains: here, at once
+        if s["kind"] not in synthesis.METHOD_KEYS:
+            with _at(where, s["cpath"]):
+                p, gains, s["gp"], s["gv"], s["label"] = _build(s["kind"], s["values"], s["p"])
+            s["fam"] = dict(s["fam"], params=p, gains=gains)
+    _synthesised(slots, [(k, (s["kind"], s["values"], s["fam"], default_speed, s["p"] if "vehicle" in s["c"] else None))
+                         for k, s in enumerate(slots) if s["kind"] in synthesis.METHOD_KEYS and s["kind"] != "steering"],
+                 synthesis_task, where, "syntheses")
+    steer = []
+    for k, s in enumerate(slots):                         # a steering law extends an earlier law of its model
+        if s["kind"] == "steering":
+            base_design = next((b["synth"] for b in slots[:k] if b["path"] == s["path"] and b.get("synth") is not None
+                                and b["c"].get("name") == s["values"]["base"]), None)
+            steer.append((k, (s["values"], base_design, s["fam"])))
+    _synthesised(slots, steer, steering_task, where, "steering laws")
+    designs, paths = [], []
+    for s in slots:
+        synth, bound, gp, gv = s.get("synth"), False, s.get("gp"), s.get("gv")
+        fam = s["fam"]
+        if synth is not None:
+            bound = not synth.implementable
+            if not bound:
+                fam["controller"] = synth
+        with _at(where, s["path"]):
+            from workbench.closedloop import closed_loop
+            loop = closed_loop(fam)                      # validates the vehicle and the controller once
+            loop.model(default_speed)
+        m, c, truck = s["m"], s["c"], fam["truck"]
+        mname = m.get("name") or (f"{truck.upper()}-{fam['carbody'].upper()}"
+                                  + (" series yaw" if fam["yaw_secondary"] == "series" else ""))
+        designs.append(StudyDesign(f"{mname}, {c.get('name') or s['label']}", fam, dict(m), dict(c), gp, gv,
+                                   synth, bound))
+        _distinct(designs, paths, f"{s['path']} × {s['cpath']}", where)
     if not designs:
         used = sorted({(m.get("truck", "rc"), m.get("carbody", "lmo")) for m in models})
         raise StudyError(f"{where}: controllers: the study has no designs: no controller's 'trucks' and "

@@ -13,8 +13,7 @@ import dataclasses
 import tempfile
 from pathlib import Path
 
-import control as ct
-import numpy as np
+from controllers.plain import system_from_plain, system_to_plain
 
 __all__ = ["plain_design", "design_task", "SynthesisFacts"]
 
@@ -48,24 +47,13 @@ class SynthesisFacts:
         return list(self.fact_lines)
 
 
-def _plain_ss(K) -> dict:
-    return {"A": np.asarray(K.A), "B": np.asarray(K.B), "C": np.asarray(K.C), "D": np.asarray(K.D),
-            "inputs": list(K.input_labels), "outputs": list(K.output_labels), "states": list(K.state_labels),
-            "name": K.name}
-
-
-def _ss(d) -> ct.StateSpace:
-    return ct.ss(d["A"], d["B"], d["C"], d["D"], inputs=d["inputs"], outputs=d["outputs"], states=d["states"],
-                 name=d["name"])
-
-
 def _plain_controller(obj) -> dict:
     from controllers.protocol import controller
     K = controller(obj)
     if K.scheduled:
-        return {"scheduled": True, "theta": list(K.theta), "vertices": [_plain_ss(v) for v in K.vertices],
+        return {"scheduled": True, "theta": list(K.theta), "vertices": [system_to_plain(v) for v in K.vertices],
                 "name": K.name, "outside": K.outside, "meta": dict(K.meta)}
-    return {"scheduled": False, "system": _plain_ss(K.system), "meta": dict(K.meta)}
+    return {"scheduled": False, "system": system_to_plain(K.system), "meta": dict(K.meta)}
 
 
 def _controller(d):
@@ -74,9 +62,9 @@ def _controller(d):
     takes."""
     from controllers.scheduled import ScheduledController
     if d["scheduled"]:
-        return ScheduledController(list(zip(d["theta"], [_ss(v) for v in d["vertices"]])), name=d["name"],
+        return ScheduledController(list(zip(d["theta"], [system_from_plain(v) for v in d["vertices"]])), name=d["name"],
                                    outside=d["outside"], meta=d["meta"])
-    K = _ss(d["system"])
+    K = system_from_plain(d["system"])
     K.meta = dict(d["meta"])
     return K
 
