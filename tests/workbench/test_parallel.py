@@ -98,18 +98,22 @@ def test_robustness_is_the_same_bit_for_bit(client):
 
 
 def test_report_is_byte_identical(client, tmp_path):
-    """A study's designs as tasks (plain data in; numbers, Markdown and PNG bytes out): the
-    report written on two workers equals the serial one byte for byte."""
+    """A study's designs as tasks (plain data in; numbers, Markdown and PNG bytes out), and
+    its time-domain runs one task per design × track × speed: the report written on two
+    workers equals the serial one byte for byte."""
     from workbench.app.report import write_report
     from workbench.app.study import parse_study
     doc = {"study": {"name": "p", "title": "p", "speeds": ["100 mph"],
-                     "sections": ["stability", "ride", "curving", "comparison"]},
+                     "sections": ["stability", "ride", "curving", "comparison", "time"]},
+           "simulation": {"random": {"duration": "5 s", "warmup": "2 s"}},
            "models": [{"carbody": "lmo", "truck": "rc"}],
            "controllers": [{"type": "none"}, {"type": "relative_steering", "eps": [1.0, 0.0, 0.0]}]}
     study = parse_study(doc, "p")
     write_report(study, tmp_path / "serial", progress=False)
-    with executor(client):
+    with distributed.get_task_stream(client) as ts, executor(client):
         write_report(study, tmp_path / "dask", progress=False)
+    keys = [str(t["key"]) for t in ts.data]
+    assert sum("run_task" in k for k in keys) == 2 * 2 and sum("design_task" in k for k in keys) == 2, keys
     for name in ("report.md", "numbers.json"):
         assert (tmp_path / "serial" / name).read_bytes() == (tmp_path / "dask" / name).read_bytes(), name
     figs = sorted(p.name for p in (tmp_path / "serial" / "figures").iterdir())

@@ -55,26 +55,62 @@ def stable_at(design, speed) -> bool:
     return bool(np.max(np.linalg.eigvals(system_matrix(loop.model(speed), speed)).real) < 0)
 
 
-def design_runs(design, study, *, keep=False):
-    """Curve entry and random-track run of ``design`` at each simulation speed: {"curve":
-    {speed: metrics or reason}, "random": {…}}; with ``keep`` also the TimeHistory objects
-    (for figures) under ``"histories"``."""
+#: The signals the report's time figures draw (:mod:`workbench.app.plotting_time`) and the
+#: seconds of a random run they show: a run's history is cut to these before it travels.
+FIGURE_SIGNALS = ("te", "y_b", "a_c", "T_act")
+RANDOM_FIGURE_S = 20.0
+
+
+def for_figures(h, seconds=None):
+    """``h`` with only the signals the figures draw (and, with ``seconds``, its first
+    ``seconds``): a tenth of its bytes, the same figures."""
+    import dataclasses
+    n = len(h.t_s) if seconds is None else min(len(h.t_s), int(round(seconds / h.dt_s)) + 1)
+    keep = [k for k in h.signals if k.startswith(FIGURE_SIGNALS)]
+    return dataclasses.replace(h, t_s=h.t_s[:n], x_m=h.x_m[:n], signals={k: h.signals[k][:n] for k in keep},
+                               units={k: h.units[k] for k in keep},
+                               descriptions={k: h.descriptions[k] for k in keep})
+
+
+def one_run(design, study, kind, speed, *, keep=False):
+    """The ``kind`` run ('curve' or 'random') of ``design`` at ``speed`` (m/s): (metrics or
+    the reason there is no bounded run, the history cut for the figures or None)."""
     spec = study.simulation
+    if not stable_at(design, speed):
+        return "unstable closed loop at this speed: no bounded run", None
+    if kind == "curve":
+        h = run(design, curve_of(spec), speed, spec)
+    else:
+        r = spec.random
+        h = run(design, random_of(spec, speed), speed, spec, duration_s=r["duration_s"], warmup_s=r["warmup_s"])
+    if isinstance(h, str):
+        return h, None
+    return h.metrics, (for_figures(h, None if kind == "curve" else RANDOM_FIGURE_S) if keep else None)
+
+
+def run_jobs(study) -> list:
+    """The units of work of a design's runs: (kind, speed) for each simulation speed and
+    track, in the order of :func:`design_runs`."""
+    return [(kind, v) for v in speeds_of(study.simulation, study) for kind in ("curve", "random")]
+
+
+def collect(jobs, outs, *, keep=False) -> dict:
+    """:func:`design_runs`' dictionary from the (kind, speed) jobs and their
+    :func:`one_run` results."""
     out = {"curve": {}, "random": {}}
     hist = {"curve": {}, "random": {}}
-    trk_c = curve_of(spec)
-    for v in speeds_of(spec, study):
+    for (kind, v), (m, h) in zip(jobs, outs):
         key = f"{v:.6g}"
-        if not stable_at(design, v):
-            out["curve"][key] = out["random"][key] = "unstable closed loop at this speed: no bounded run"
-            continue
-        h = run(design, trk_c, v, spec)
-        out["curve"][key] = h if isinstance(h, str) else h.metrics
-        r = spec.random
-        hr = run(design, random_of(spec, v), v, spec, duration_s=r["duration_s"], warmup_s=r["warmup_s"])
-        out["random"][key] = hr if isinstance(hr, str) else hr.metrics
-        if keep:
-            hist["curve"][key], hist["random"][key] = h, hr
+        out[kind][key] = m
+        hist[kind][key] = m if h is None else h
     if keep:
         out["histories"] = hist
     return out
+
+
+def design_runs(design, study, *, keep=False):
+    """Curve entry and random-track run of ``design`` at each simulation speed: {"curve":
+    {speed: metrics or reason}, "random": {…}}; with ``keep`` also the histories the
+    figures draw (:func:`for_figures`) under ``"histories"``."""
+    jobs = run_jobs(study)
+    return collect(jobs, [one_run(design, study, k, v, keep=keep) for k, v in jobs], keep=keep)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from controllers.plain import system_from_plain, system_to_plain
 
-__all__ = ["plain_design", "design_task", "SynthesisFacts"]
+__all__ = ["plain_design", "design_task", "run_task", "SynthesisFacts"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -96,9 +96,29 @@ def _design(plain):
     return dataclasses.replace(plain["fields"], family=fam, synthesis=plain["synthesis"])
 
 
+def run_task(task):
+    """One time-domain run of one design (a unit of work of the report's ``time``
+    section): ``(plain design, study without designs, kind, speed m/s)`` → its metrics (or
+    why there is no bounded run) and its history cut to what the figures draw
+    (:func:`workbench.app.study_time.one_run`).
+
+    Parameters
+    ----------
+    task : tuple
+
+    Returns
+    -------
+    tuple
+    """
+    from workbench.app.study_time import one_run
+    plain, study, kind, speed = task
+    return one_run(_design(plain), study, kind, speed, keep=True)
+
+
 def design_task(task) -> dict:
-    """Analyse and draw one design: ``(plain design, study without designs, saved files)`` →
-    ``{"res": numbers, "md": lines, "pngs": {file name: PNG bytes}}``.
+    """Analyse and draw one design: ``(plain design, study without designs, saved files,
+    its time-domain runs or None)`` → ``{"res": numbers, "md": lines, "pngs": {file name:
+    PNG bytes}}``.
 
     Parameters
     ----------
@@ -111,7 +131,7 @@ def design_task(task) -> dict:
     from workbench.app.report.markdown import slug
     from workbench.app.report.render import _design_md, _figures, analyze
     from workbench.app.report.time_section import design_time_md, time_results
-    plain, study, files = task
+    plain, study, files, runs = task
     design = _design(plain)
     with tempfile.TemporaryDirectory() as tmp:
         figdir = Path(tmp)
@@ -120,7 +140,7 @@ def design_task(task) -> dict:
             res["saved"] = files[design.name]
         figs = _figures(design, res, objs, study, figdir, slug(design.name))
         if "time" in study.sections:
-            res["time"], tfigs = time_results(design, study, figdir, slug(design.name))
+            res["time"], tfigs = time_results(design, study, figdir, slug(design.name), runs)
             figs.update(tfigs)
         md = _design_md(res, figs, study, files)
         if "time" in study.sections:

@@ -17,9 +17,10 @@ from workbench.timedomain.metrics import SETTLING_BAND
 from workbench.timedomain.spectra import spectrum
 
 
-def time_results(design, study, figdir, name) -> tuple:
-    """(the design's run metrics for numbers.json, {figure key: path})."""
-    runs = design_runs(design, study, keep=True)
+def time_results(design, study, figdir, name, runs=None) -> tuple:
+    """(the design's run metrics for numbers.json, {figure key: path}); ``runs``: its
+    :func:`workbench.app.study_time.design_runs` with histories, run here when None."""
+    runs = dict(design_runs(design, study, keep=True) if runs is None else runs)
     hist = runs.pop("histories")
     figs = {}
     curves = {float(k): h for k, h in hist["curve"].items() if not isinstance(h, str)}

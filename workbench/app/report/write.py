@@ -9,7 +9,7 @@ from pathlib import Path
 
 from workbench.app.report.certificate_section import certificates, certificates_md
 from workbench.app.report.comparison import bounds_md, comparison_md
-from workbench.app.report.design_task import design_task, plain_design
+from workbench.app.report.design_task import design_task, plain_design, run_task
 from workbench.app.report.markdown import provenance_md
 from workbench.app.report.saved import controller_files
 from workbench.app.report.targets import targets_md
@@ -35,6 +35,20 @@ def _cost(design, study) -> float:
     return c
 
 
+def _time_runs(plains, scored, lite, progress) -> list:
+    """The time section's runs, one unit of work per design × track × speed (the costliest
+    designs first), gathered per design as :func:`workbench.app.study_time.design_runs`."""
+    from workbench.app.study_time import collect, run_jobs
+    jobs = run_jobs(lite)
+    tasks = [(i, job) for i in sorted(range(len(scored)), key=lambda i: -_cost(scored[i], lite)) for job in jobs]
+    done = pmap(run_task, [(plains[i], lite, k, v) for i, (k, v) in tasks], label="time-domain runs",
+                progress=progress)
+    outs = {i: [] for i in range(len(scored))}
+    for (i, _), out in zip(tasks, done):
+        outs[i].append(out)
+    return [collect(jobs, outs[i], keep=True) for i in range(len(scored))]
+
+
 def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) -> Path:
     """Compute every design of ``study`` and write ``report.md``, ``numbers.json`` and
     ``figures/*.png`` (and, with the 'designs' section, ``controllers/*.mat``) into
@@ -54,7 +68,9 @@ def write_report(study, out_dir, *, force=False, progress=None, timestamp=None) 
         # one unit of work per design (workbench.parallel: serial, or one task per design on
         # dask workers): plain data in, numbers, Markdown and PNG bytes out
         lite = dataclasses.replace(study, designs=[])
-        tasks = [(plain_design(d), lite, files) for d in scored]
+        plains = [plain_design(d) for d in scored]
+        runs = _time_runs(plains, scored, lite, progress) if "time" in study.sections else [None] * len(scored)
+        tasks = [(p, lite, files, r) for p, r in zip(plains, runs)]
         # the costliest first (a stability map per thesis law; the RPB twice the LMO), so two
         # workers finish together; the results are put back in the study's order
         order = sorted(range(len(tasks)), key=lambda i: -_cost(scored[i], study))
