@@ -9,10 +9,8 @@ import re
 from pathlib import Path
 from types import SimpleNamespace
 
-import numpy as np
 import pytest
 
-import plants
 import workbench
 from workbench.app.report import write_report
 from workbench.app.report import targets as targets_mod

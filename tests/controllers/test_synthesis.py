@@ -6,7 +6,6 @@ import control as ct
 import numpy as np
 import pytest
 
-import plants
 import workbench
 from controllers.design import (DesignProblem, SynthesisError, h2, hinf, lqg, lqr, loop_shaping,
                                 reduce_order)

@@ -233,3 +233,22 @@ def test_a_synthesis_error_is_the_first_in_order_serially_and_on_workers(client,
     msgs.append(str(e.value))
     assert msgs[0] == msgs[1] and "controllers[1]" in msgs[0] and "'gyro_nowhere'" in msgs[0], msgs
     assert calls == ["lqg"]
+
+
+def test_simulate_on_workers_writes_the_serial_files(client, tmp_path):
+    """`railwb simulate -o DIR`: one task per design's run; on two workers the metrics and
+    every design's CSV equal the serial ones byte for byte."""
+    from workbench.app.cli import main
+    path = tmp_path / "s.toml"
+    path.write_text('[study]\nname = "c"\ntitle = "c"\nspeeds = ["100 mph"]\n[[models]]\ncarbody = "lmo"\n'
+                    'truck = "rc"\n[[controllers]]\ntype = "none"\n[[controllers]]\ntype = "relative_steering"\n'
+                    'eps = [1.0, 0.0, 0.0]\n[simulation.curve]\nradius = "900 m"\ntransition = "60 m"\narc = "150 m"\n')
+    argv = ["simulate", str(path), "--track", "curve", "--speed", "100 mph", "-o"]
+    assert main(argv + [str(tmp_path / "serial")]) == 0
+    with distributed.get_task_stream(client) as ts, executor(client):
+        assert main(argv + [str(tmp_path / "dask")]) == 0
+    assert sum("_run_task" in str(t["key"]) for t in ts.data) == 2
+    names = sorted(p.name for p in (tmp_path / "serial").iterdir())
+    assert len(names) == 3 and names == sorted(p.name for p in (tmp_path / "dask").iterdir())
+    for n in names:
+        assert (tmp_path / "serial" / n).read_bytes() == (tmp_path / "dask" / n).read_bytes(), n

@@ -14,7 +14,7 @@ from controllers.io import load_controller, vertex_paths
 from controllers.scheduled import ScheduledController
 from controllers.design.washout import washout_matrices
 from plants import ModelError
-from plants.units import FT, INCH, MPH
+from plants.units import FT, INCH
 from workbench.analysis.curving import pure_rolling_yR, steady_curving
 from workbench.closedloop import closed_loop
 from workbench.steering import quasi_static, steering_design, steering_law

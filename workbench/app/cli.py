@@ -125,7 +125,7 @@ def _param_unit(param, option="--param"):
 
 def cmd_sweep(args):
     from workbench.parallel import executor
-    with executor(args.scheduler):
+    with executor(cs.scheduler_of(args)):
         _sweep(args)
 
 

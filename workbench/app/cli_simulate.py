@@ -26,7 +26,13 @@ from workbench.app.report.markdown import slug
 
 
 def cmd_simulate(args):
-    from workbench.app.study_time import curve_of, random_of, run, stable_at
+    from workbench.parallel import executor
+    with executor(cs.scheduler_of(args)):            # the study's syntheses and one task per design's run
+        _simulate(args)
+
+
+def _simulate(args):
+    from workbench.app.study_time import curve_of, random_of
     from workbench.timedomain import tracks as T
     study = _study(args)
     spec = study.simulation
@@ -50,25 +56,49 @@ def cmd_simulate(args):
     out = Path(args.output) if args.output else None
     if out is not None and out.exists() and any(out.iterdir()) and not args.force:
         raise ValueError(f"-o/--output {out}: the directory exists and is not empty; use --force to write into it")
+    from workbench.app.report.design_task import plain_design
+    from workbench.parallel import pmap
+    lite = dataclasses.replace(study, designs=[])
+    tasks = [(plain_design(d), lite, track, V, spec, duration, warm, out is not None)
+             for d in _designs(study, args.design)]
     data, lines = [], []
-    for d in _designs(study, args.design):
-        if not stable_at(d, V):
-            why = "unstable closed loop at this speed: no bounded run"
-            data.append({"design": d.name, "error": why})
-            lines.append(f"{d.name}: {why}")
-            continue
-        h = run(d, track, V, spec, duration_s=duration, warmup_s=warm)
-        if isinstance(h, str):
-            raise ValueError(f"design {d.name!r}: {h}")
-        data.append({"design": d.name, **h.to_dict()})
-        lines += _summary(d.name, h)
-        if out is not None:
+    done = pmap(_run_task, tasks, label="simulate", progress=False)       # one unit of work per design
+    for (plain, *_), (row, summary, text) in zip(tasks, done):
+        if "fault" in row:
+            raise ValueError(f"design {row['design']!r}: {row['fault']}")
+        data.append(row)
+        lines += summary
+        if text is not None:
             out.mkdir(parents=True, exist_ok=True)
-            _write_csv(h, out / f"{slug(d.name)}.csv")
+            (out / f"{slug(row['design'])}.csv").write_text(text, newline="")
     if out is not None:
         (out / "metrics.json").write_text(json.dumps(validation.json_safe(data), indent=1, sort_keys=True) + "\n")
         lines.append(f"wrote {out}/metrics.json and one CSV per design")
     _emit(args, data, "\n".join(lines))
+
+
+def _run_task(task):
+    """One design's run (a unit of work): ``(plain design, study without designs, track,
+    speed, spec, duration, warm-up, with CSV)`` → (its JSON row, summary lines, CSV text or
+    None); a run that is not defined is ``{"design", "fault"}``."""
+    import io
+
+    from workbench.app.report.design_task import design_of
+    from workbench.app.study_time import run, stable_at
+    plain, _study, track, V, spec, duration, warm, with_csv = task
+    d = design_of(plain)
+    if not stable_at(d, V):
+        why = "unstable closed loop at this speed: no bounded run"
+        return {"design": d.name, "error": why}, [f"{d.name}: {why}"], None
+    h = run(d, track, V, spec, duration_s=duration, warmup_s=warm)
+    if isinstance(h, str):
+        return {"design": d.name, "fault": h}, [], None
+    text = None
+    if with_csv:
+        buf = io.StringIO(newline="")
+        _write_csv(h, buf)
+        text = buf.getvalue()
+    return {"design": d.name, **h.to_dict()}, _summary(d.name, h), text
 
 
 def _summary(name, h) -> list:
@@ -97,14 +127,13 @@ def _summary(name, h) -> list:
     return lines
 
 
-def _write_csv(h, path):
+def _write_csv(h, fh):
     names = list(h.signals)
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["t [s]", "x_lead [m]"] + [f"{k} [{h.units[k] or '1'}]" for k in names])
-        cols = [h.t_s, h.x_m] + [h.signals[k] for k in names]
-        for row in zip(*cols):
-            w.writerow([f"{v:.9g}" for v in row])
+    w = csv.writer(fh)
+    w.writerow(["t [s]", "x_lead [m]"] + [f"{k} [{h.units[k] or '1'}]" for k in names])
+    cols = [h.t_s, h.x_m] + [h.signals[k] for k in names]
+    for row in zip(*cols):
+        w.writerow([f"{v:.9g}" for v in row])
 
 
 def register(sub, common):
@@ -123,6 +152,9 @@ def register(sub, common):
                    help="run designed controllers digitally at this rate, Hz")
     p.add_argument("-o", "--output", default=None, help="directory for one CSV per design and metrics.json")
     p.add_argument("--force", action="store_true", help="write into a non-empty --output directory")
+    p.add_argument("--scheduler", default=None,
+                   help="where the designs' runs go: serial, local (a dask LocalCluster) or tcp://HOST:PORT "
+                        "(default: the study's study.scheduler, else RAILWB_SCHEDULER, else serial)")
     p.set_defaults(func=cmd_simulate)
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from controllers.plain import system_from_plain, system_to_plain
 
-__all__ = ["plain_design", "design_task", "run_task", "SynthesisFacts"]
+__all__ = ["plain_design", "design_of", "design_task", "run_task", "SynthesisFacts"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -89,7 +89,8 @@ def plain_design(design) -> dict:
     return {"fields": dataclasses.replace(design, family={}, synthesis=None), "family": fam, "synthesis": facts}
 
 
-def _design(plain):
+def design_of(plain):
+    """The :class:`workbench.app.study_records.StudyDesign` of :func:`plain_design`'s data."""
     fam = dict(plain["family"])
     if fam.get("controller") is not None:
         fam["controller"] = _controller(fam["controller"])
@@ -112,7 +113,7 @@ def run_task(task):
     """
     from workbench.app.study_time import one_run
     plain, study, kind, speed = task
-    return one_run(_design(plain), study, kind, speed, keep=True)
+    return one_run(design_of(plain), study, kind, speed, keep=True)
 
 
 def design_task(task) -> dict:
@@ -132,7 +133,7 @@ def design_task(task) -> dict:
     from workbench.app.report.render import _design_md, _figures, analyze
     from workbench.app.report.time_section import design_time_md, time_results
     plain, study, files, runs = task
-    design = _design(plain)
+    design = design_of(plain)
     with tempfile.TemporaryDirectory() as tmp:
         figdir = Path(tmp)
         res, objs = analyze(design, study)
