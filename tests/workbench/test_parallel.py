@@ -252,3 +252,17 @@ def test_simulate_on_workers_writes_the_serial_files(client, tmp_path):
     assert len(names) == 3 and names == sorted(p.name for p in (tmp_path / "dask").iterdir())
     for n in names:
         assert (tmp_path / "serial" / n).read_bytes() == (tmp_path / "dask" / n).read_bytes(), n
+
+
+def test_the_command_runs_blas_on_one_thread_unless_told():
+    """`railwb` sets BLAS to one thread before numpy loads (as each dask worker runs), so a
+    serial report is the distributed one byte for byte; a value in the environment wins."""
+    code = ("import os, sys\nfrom workbench.app.entry import main\nassert 'numpy' not in sys.modules\n"
+            "main(['presets', '--json'])\nsys.stderr.write(os.environ['OPENBLAS_NUM_THREADS'])\n")
+    for given, want in ((None, "1"), ("2", "2")):
+        env = {k: v for k, v in os.environ.items() if k not in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                                                 "MKL_NUM_THREADS")}
+        if given:
+            env["OPENBLAS_NUM_THREADS"] = given
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0 and r.stderr.strip().endswith(want), r.stderr
