@@ -28,7 +28,7 @@ import threading
 from plants import ModelError
 from workbench.progress import Progress
 
-__all__ = ["Executor", "executor", "pmap", "scheduler_from", "RETRIES", "CONNECT_TIMEOUT_S"]
+__all__ = ["Executor", "executor", "pmap", "scheduler_from", "local_workers", "RETRIES", "CONNECT_TIMEOUT_S"]
 
 #: Times a task is retried when its worker dies.
 RETRIES = 3
@@ -143,12 +143,41 @@ WORKER_ENV = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS"
 WORKER_CONFIG = {"distributed.worker.profile.enabled": False, "distributed.admin.system-monitor.gil.enabled": False}
 
 
+#: The most local workers ``RAILWB_WORKERS`` may ask for (each is a process of its own).
+MAX_LOCAL_WORKERS = 256
+
+
+def local_workers() -> int:
+    """The number of LocalCluster workers: ``RAILWB_WORKERS`` (a whole number 1…
+    :data:`MAX_LOCAL_WORKERS`), else the number of cores.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ModelError
+        If ``RAILWB_WORKERS`` is not such a number (one line naming the variable).
+    """
+    v = os.environ.get("RAILWB_WORKERS", "").strip()
+    if not v:
+        return os.cpu_count() or 1
+    try:
+        n = int(v)
+    except ValueError:
+        n = 0
+    if not 1 <= n <= MAX_LOCAL_WORKERS:
+        raise ModelError(f"RAILWB_WORKERS = {v!r}: expected a whole number of local workers 1…{MAX_LOCAL_WORKERS} "
+                         "(unset: one per core)")
+    return n
+
+
 def _connect(scheduler):
     import dask
     from distributed import Client, LocalCluster
     if scheduler == "local":
-        n = os.environ.get("RAILWB_WORKERS")
-        n = int(n) if n else (os.cpu_count() or 1)
+        n = local_workers()
         with dask.config.set({"distributed.nanny.pre-spawn-environ": dict(WORKER_ENV), **WORKER_CONFIG}):
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                    silence_logs=40)

@@ -266,3 +266,15 @@ def test_the_command_runs_blas_on_one_thread_unless_told():
             env["OPENBLAS_NUM_THREADS"] = given
         r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
         assert r.returncode == 0 and r.stderr.strip().endswith(want), r.stderr
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "abc", "2.5", "100000"])
+def test_a_bad_worker_count_is_one_line_before_any_cluster_starts(monkeypatch, value):
+    """RAILWB_WORKERS must be a whole number 1…256 (a negative count made LocalCluster wait
+    for ever); the error names the variable and nothing is started."""
+    monkeypatch.setenv("RAILWB_WORKERS", value)
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match=r"RAILWB_WORKERS = .*expected a whole number of local workers 1…256"):
+        with executor("local"):
+            pass
+    assert time.perf_counter() - t0 < 5.0
