@@ -1,6 +1,7 @@
 """The executor seam: where the workbench's independent units of work run.
 
-Serial by default (nothing imported, nothing started).  With a scheduler the same units run
+Serial by default (``distributed`` not imported, nothing started; pint may import dask's
+core on its own).  With a scheduler the same units run
 on ``dask.distributed``: ``"local"`` starts a LocalCluster on this machine (processes, one
 thread each, as many workers as cores unless ``RAILWB_WORKERS`` says otherwise);
 ``"tcp://HOST:PORT"`` connects to a cluster a user already has (a ``dask scheduler``, a
@@ -51,12 +52,22 @@ def scheduler_from(value=None):
     str or None
         ``"local"``, an address, or None for serial.
     """
+    env = value is None
     v = value if value is not None else os.environ.get("RAILWB_SCHEDULER")
     if v is None or v == "" or v == "serial":
         return None
-    if not isinstance(v, str) or not (v == "local" or v.startswith(("tcp://", "tls://", "inproc://"))):
-        raise ModelError(f"scheduler = {v!r}: expected 'serial', 'local' or an address 'tcp://HOST:PORT'")
+    what = "RAILWB_SCHEDULER" if env else "scheduler"
+    if not isinstance(v, str) or not (v == "local" or _address_ok(v)):
+        raise ModelError(f"{what} = {v!r}: expected 'serial', 'local' or an address 'tcp://HOST:PORT' "
+                         "(port 1…65535)")
     return v
+
+
+def _address_ok(v) -> bool:
+    """``tcp://HOST:PORT`` or ``tls://HOST:PORT`` with a host and a port 1…65535."""
+    import re
+    m = re.fullmatch(r"(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[^\s:/\[\]]+):([0-9]{1,5})/?", v)
+    return bool(m) and 1 <= int(m.group(3)) <= 65535
 
 
 class Executor:
@@ -173,21 +184,63 @@ def local_workers() -> int:
     return n
 
 
-def _connect(scheduler):
+def dask_setup(worker):
+    """The local workers' preload (``distributed.worker.preload``): a worker ignores SIGINT.
+    A terminal's Ctrl-C goes to the whole process group; the workbench's process handles
+    it (cancels the futures, closes the cluster, says one line) and the workers, which it
+    closes, do not print tracebacks of their own."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _local_cluster():
     import dask
     from distributed import Client, LocalCluster
-    if scheduler == "local":
-        n = local_workers()
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": dict(WORKER_ENV), **WORKER_CONFIG}):
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                                   silence_logs=40)
-        return Client(cluster), cluster
-    try:
-        client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
-    except (OSError, TimeoutError) as exc:
-        raise ModelError(f"scheduler {scheduler}: not reachable within {CONNECT_TIMEOUT_S:g} s "
+    n = local_workers()
+    cfg = {"distributed.nanny.pre-spawn-environ": dict(WORKER_ENV), "distributed.worker.preload": [__name__],
+           **WORKER_CONFIG}
+    with dask.config.set(cfg):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                               silence_logs=50)
+    return Client(cluster), cluster
+
+
+def _remote_client(address):
+    """A Client of ``address`` within :data:`CONNECT_TIMEOUT_S` (a hard limit: a service
+    that accepts the connection but is not a dask scheduler — a dashboard's port — would
+    otherwise hold the handshake for ever); anything that goes wrong is one line naming the
+    address."""
+    from distributed import Client
+    box = {}
+
+    def connect():
+        try:
+            box["client"] = Client(address, timeout=CONNECT_TIMEOUT_S)
+        except BaseException as exc:          # (a garbage reply can be a MemoryError: say what it was)
+            box["error"] = exc
+    t = threading.Thread(target=connect, name="railwb-connect", daemon=True)
+    t.start()
+    t.join(CONNECT_TIMEOUT_S + 2.0)
+    if t.is_alive():
+        raise ModelError(f"scheduler {address}: no dask scheduler answered within {CONNECT_TIMEOUT_S:g} s (something "
+                         "accepts connections there: is it the scheduler's address, not its dashboard's?); start one "
+                         "(dask scheduler) or use --scheduler local")
+    exc = box.get("error")
+    if isinstance(exc, (OSError, TimeoutError)):
+        raise ModelError(f"scheduler {address}: not reachable within {CONNECT_TIMEOUT_S:g} s "
                          f"({type(exc).__name__}); start it (dask scheduler) or use --scheduler local") from None
-    return client, None
+    if isinstance(exc, (KeyboardInterrupt, SystemExit)):
+        raise exc
+    if exc is not None:
+        raise ModelError(f"scheduler {address}: did not answer as a dask scheduler ({type(exc).__name__}); "
+                         "start one (dask scheduler) or use --scheduler local") from None
+    return box["client"]
+
+
+def _connect(scheduler):
+    if scheduler == "local":
+        return _local_cluster()
+    return _remote_client(scheduler), None
 
 
 @contextlib.contextmanager

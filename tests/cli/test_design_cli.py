@@ -264,7 +264,8 @@ def test_h2_timeout_advice_names_only_its_keys(tmp_path, capsys, monkeypatch):
                                   "python-control issues #152/#367); raise time_limit_s or use method='bisection'")
     monkeypatch.setattr(hinf, "run_slicot", slow)
     code, _, err = _run(tmp_path, '[[controllers]]\ntype = "h2"\ntime_limit_s = 5\n', capsys=capsys)
-    assert code == 2 and "sb10hd did not finish within 5 s" in err
+    assert code == 2 and "sb10hd did not finish within 5 s (SLICOT γ-iteration; see python-control issues " \
+        "#152/#367); raise time_limit_s" in err          # the note's parenthesis whole, then the advice
     assert "bisection" not in err and "raise time_limit_s" in err
 
 

@@ -57,6 +57,13 @@ def test_scheduler_names_are_checked(monkeypatch):
     assert scheduler_from(None) == "local"
     with pytest.raises(ValueError, match="expected 'serial', 'local' or an address"):
         scheduler_from("cluster9")
+    for bad in ("tcp://", "tcp://h", "tcp://h:0", "tcp://h:65536", "inproc://x", "tcp://h:1:2"):
+        with pytest.raises(ValueError, match=r"^scheduler = .*port 1…65535"):
+            scheduler_from(bad)
+    assert scheduler_from("tls://[::1]:8786") == "tls://[::1]:8786"
+    monkeypatch.setenv("RAILWB_SCHEDULER", "cluster9")               # from the environment: says so
+    with pytest.raises(ValueError, match=r"^RAILWB_SCHEDULER = 'cluster9'"):
+        scheduler_from(None)
 
 
 def test_map_on_workers_is_the_serial_map_in_order(client):
@@ -278,3 +285,48 @@ def test_a_bad_worker_count_is_one_line_before_any_cluster_starts(monkeypatch, v
         with executor("local"):
             pass
     assert time.perf_counter() - t0 < 5.0
+
+
+def test_a_service_that_is_not_a_scheduler_is_one_line_within_the_timeout(monkeypatch):
+    """Something that accepts the connection and never answers (a dashboard's port, any
+    other service): one line naming the address after the hard time limit, not a hang."""
+    import socket
+    import threading
+    import workbench.parallel as par
+    monkeypatch.setattr(par, "CONNECT_TIMEOUT_S", 1.0)
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+    held = []
+    threading.Thread(target=lambda: held.append(srv.accept()), daemon=True).start()
+    addr = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    t0 = time.perf_counter()
+    try:
+        with pytest.raises(ValueError) as e:
+            with executor(addr):
+                pass
+    finally:
+        srv.close()
+    assert time.perf_counter() - t0 < 8.0
+    msg = str(e.value)
+    assert addr in msg and "\n" not in msg and ("no dask scheduler answered within 1 s" in msg
+                                                 or "did not answer as a dask scheduler" in msg), msg
+
+
+def _worker_state():
+    import signal
+
+    import dask
+    return {"sigint_ignored": signal.getsignal(signal.SIGINT) == signal.SIG_IGN,
+            "profile": dask.config.get("distributed.worker.profile.enabled"),
+            "blas": os.environ.get("OPENBLAS_NUM_THREADS")}
+
+
+def test_the_workbench_s_own_local_workers(monkeypatch):
+    """``--scheduler local``'s workers: as many as RAILWB_WORKERS says, SIGINT ignored (a
+    terminal's Ctrl-C is the workbench process's to handle, which closes them), no dask
+    profiler, BLAS on one thread."""
+    monkeypatch.setenv("RAILWB_WORKERS", "1")
+    with executor("local") as ex:
+        states = list(ex.client.run(_worker_state).values())
+    assert states == [{"sigint_ignored": True, "profile": False, "blas": "1"}]

@@ -349,7 +349,7 @@ def _with_study_keys(kind, exc, values):
                          f"need more than plants.delays.MAX_PADE_ORDER = {MAX_PADE_ORDER} states; lower "
                          "delay_bandwidth_hz (default 10 Hz)")
     if "did not finish within" in msg:
-        head = msg.split(";")[0]
+        head = msg.rsplit("; ", 1)[0]                # (the parenthesis of the SLICOT note kept whole)
         advice = ("raise time_limit_s (seconds, at most 86400) or set method = \"bisection\""
                   if kind == "hinf" else "raise time_limit_s (seconds, at most 86400)")
         return type(exc)(f"{head}; {advice}")
