@@ -261,24 +261,21 @@ def test_simulate_on_workers_writes_the_serial_files(client, tmp_path):
         assert (tmp_path / "serial" / n).read_bytes() == (tmp_path / "dask" / n).read_bytes(), n
 
 
-def test_the_command_runs_blas_on_one_thread_unless_told(monkeypatch):
+def test_the_command_runs_blas_on_one_thread_unless_told():
     """`railwb` sets BLAS to one thread before numpy loads (as each dask worker runs), so a
-    serial report is the distributed one byte for byte; a value in the environment wins."""
-    code = ("import os, sys\nfrom workbench.app.entry import main\nassert 'numpy' not in sys.modules\n"
-            "main(['presets', '--json'])\nsys.stderr.write(os.environ['OPENBLAS_NUM_THREADS'])\n")
-    env = {k: v for k, v in os.environ.items() if k not in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
-                                                             "MKL_NUM_THREADS")}
-    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0 and r.stderr.strip().endswith("1"), r.stderr
-    import workbench.app.cli as cli
-    from workbench.app import entry
-    seen = {}
-    monkeypatch.setattr(cli, "main", lambda argv: seen.update(os.environ) or 0)
-    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
-    monkeypatch.delenv("MKL_NUM_THREADS", raising=False)
-    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)          # (restored after the test)
-    assert entry.main([]) == 0
-    assert seen["OPENBLAS_NUM_THREADS"] == "2" and seen["MKL_NUM_THREADS"] == "1"
+    serial report is the distributed one byte for byte; a value in the environment wins.
+    (The command line proper is a stub here: what is checked is the entry point.)"""
+    code = ("import os, sys, types\nstub = types.ModuleType('workbench.app.cli')\n"
+            "stub.main = lambda argv: print(int('numpy' in sys.modules), os.environ['OPENBLAS_NUM_THREADS'], "
+            "os.environ['MKL_NUM_THREADS']) or 0\nsys.modules['workbench.app.cli'] = stub\n"
+            "from workbench.app.entry import main\nsys.exit(main([]))\n")
+    for given, want in ((None, "0 1 1"), ("2", "0 2 1")):
+        env = {k: v for k, v in os.environ.items() if k not in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
+                                                                 "MKL_NUM_THREADS")}
+        if given:
+            env["OPENBLAS_NUM_THREADS"] = given
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0 and r.stdout.split() == want.split(), (r.stdout, r.stderr)
 
 
 @pytest.mark.parametrize("value", ["0", "-1", "abc", "2.5", "100000"])
