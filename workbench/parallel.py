@@ -234,7 +234,12 @@ def _remote_client(address):
     if exc is not None:
         raise ModelError(f"scheduler {address}: did not answer as a dask scheduler ({type(exc).__name__}); "
                          "start one (dask scheduler) or use --scheduler local") from None
-    return box["client"]
+    client = box["client"]
+    if not client.scheduler_info().get("workers"):
+        import warnings
+        warnings.warn(f"scheduler {address} has no workers yet: the tasks wait until one joins "
+                      "(start them with dask worker ADDRESS)", RuntimeWarning, stacklevel=4)
+    return client
 
 
 def _connect(scheduler):

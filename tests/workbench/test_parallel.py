@@ -333,3 +333,15 @@ def test_the_workbench_s_own_local_workers(monkeypatch):
     with executor("local") as ex:
         states = list(ex.client.run(_worker_state).values())
     assert states == [{"sigint_ignored": True, "profile": False, "blas": "1"}]
+
+
+def test_a_scheduler_without_workers_is_said():
+    """A scheduler with no workers (yet): the tasks would wait silently, so it is said once,
+    naming the address."""
+    cluster = distributed.LocalCluster(n_workers=0, processes=True, dashboard_address=":0", silence_logs=50)
+    try:
+        with pytest.warns(RuntimeWarning, match=f"scheduler {cluster.scheduler_address} has no workers yet"):
+            with executor(cluster.scheduler_address):
+                pass
+    finally:
+        cluster.close()

@@ -125,7 +125,8 @@ def _param_unit(param, option="--param"):
 
 def cmd_sweep(args):
     from workbench.parallel import executor
-    with executor(cs.scheduler_of(args)):
+    # the adaptive mode refines cell by cell (no blocks to send): it runs here, without a cluster
+    with executor(cs.scheduler_of(args) if args.mode == "full" else None):
         _sweep(args)
 
 
@@ -260,7 +261,8 @@ def build_parser():
     p.add_argument("--mode", choices=["full", "adaptive"], default="adaptive")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (it shows only on a terminal)")
     p.add_argument("--scheduler", default=None,
-                   help="where the map's blocks run (full mode): serial, local or tcp://HOST:PORT")
+                   help="where the map's blocks run in full mode: serial, local or tcp://HOST:PORT (the "
+                        "adaptive mode runs here)")
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("margins", help="loop margins at the actuator")
     common(p)
