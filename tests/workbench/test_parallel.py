@@ -202,22 +202,29 @@ def _synth_doc(controllers):
 
 def test_syntheses_are_tasks_and_the_same_bit_for_bit(client):
     """Each designed controller of a study is synthesised as one task on the workers (the
-    task stream shows them); the designs that come back — controller matrices, names,
-    re-checked facts — equal the serial ones exactly."""
+    task stream shows them), a steering law as a task of a second wave on the base Design
+    that came back from the first (pickled by its plain data); the designs that come back —
+    controller matrices, names, re-checked facts — equal the serial ones exactly."""
     from workbench.app.study import parse_study
-    doc = _synth_doc([{"type": "none"}, {"type": "lqg", "ltr": 0.1, "reduce": 0.02},
-                      {"type": "h2", "reduce": 0.01}, {"type": "loop_shaping", "sensor": "dphi_rel"}])
+    doc = _synth_doc([{"type": "none"}, {"type": "lqg", "ltr": 0.1, "reduce": 0.02, "washout_hz": 0.05,
+                                         "name": "base"},
+                      {"type": "h2", "reduce": 0.01}, {"type": "loop_shaping", "sensor": "dphi_rel"},
+                      {"type": "steering", "base": "base", "separate": []}])
     serial = parse_study(doc, "s")
     with distributed.get_task_stream(client) as ts, executor(client):
         dist = parse_study(doc, "s")
-    ran = [t["key"] for t in ts.data]
-    assert sum("synthesis_task" in str(k) for k in ran) == 3, ran
+    ran = [str(t["key"]) for t in ts.data]
+    assert sum("synthesis_task" in k for k in ran) == 3 and sum("steering_task" in k for k in ran) == 1, ran
     assert [d.name for d in serial.designs] == [d.name for d in dist.designs]
     for a, b in zip(serial.designs[1:], dist.designs[1:]):
-        Ka, Kb = a.synthesis.controller, b.synthesis.controller
-        for m in "ABCD":
-            assert np.array_equal(getattr(Ka, m), getattr(Kb, m)), (a.name, m)
-        assert list(Ka.input_labels) == list(Kb.input_labels) and a.synthesis.facts() == b.synthesis.facts()
+        for v in (30.0, 60.0):                           # (a steering law is scheduled: at two speeds)
+            Ka, Kb = a.synthesis.controller, b.synthesis.controller
+            Ka, Kb = (Ka.at(v), Kb.at(v)) if hasattr(Ka, "at") else (Ka, Kb)
+            for m in "ABCD":
+                assert np.array_equal(getattr(Ka, m), getattr(Kb, m)), (a.name, m)
+            assert list(Ka.input_labels) == list(Kb.input_labels)
+        assert a.synthesis.facts() == b.synthesis.facts()
+    assert dist.designs[-1].synthesis.method == "steering"
 
 
 def test_a_synthesis_error_is_the_first_in_order_serially_and_on_workers(client, monkeypatch):
@@ -345,3 +352,4 @@ def test_a_scheduler_without_workers_is_said():
                 pass
     finally:
         cluster.close()
+
