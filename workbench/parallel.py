@@ -33,6 +33,8 @@ __all__ = ["Executor", "executor", "pmap", "scheduler_from", "local_workers", "R
 
 #: Times a task is retried when its worker dies.
 RETRIES = 3
+#: The size of one map's arguments above which dask warns (see :meth:`Executor.map`).
+LARGE_GRAPH = "500 MiB"
 #: Seconds to reach a scheduler before giving up with one line naming the address.
 CONNECT_TIMEOUT_S = 10.0
 
@@ -127,8 +129,13 @@ class Executor:
                     if stop is not None and stop(out[-1]):
                         break
                 return out
+            import dask
             from distributed import as_completed
-            futures = self.client.map(fn, items, retries=RETRIES, pure=pure)
+            # a report's design tasks carry their time-domain runs' histories (about 0.5 MB a
+            # run, 77 MB for the design study's 144): above dask's 10 MB "large graph" warning,
+            # measured cheap on one machine, and said in the guide instead of on every run
+            with dask.config.set({"distributed.admin.large-graph-warning-threshold": LARGE_GRAPH}):
+                futures = self.client.map(fn, items, retries=RETRIES, pure=pure)
             index = {f.key: i for i, f in enumerate(futures)}
             out = [None] * len(items)
             try:

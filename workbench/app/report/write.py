@@ -41,7 +41,10 @@ def _time_runs(plains, scored, lite, progress) -> list:
     from workbench.app.study_time import collect, run_jobs
     jobs = run_jobs(lite)
     tasks = [(i, job) for i in sorted(range(len(scored)), key=lambda i: -_cost(scored[i], lite)) for job in jobs]
-    done = pmap(run_task, [(plains[i], lite, k, v) for i, (k, v) in tasks], label="time-domain runs",
+    # a run needs the design's family and controller, not its synthesis's facts (an LPV law's
+    # carry its Lyapunov matrices): those stay here
+    bare = [dict(p, synthesis=None) for p in plains]
+    done = pmap(run_task, [(bare[i], lite, k, v) for i, (k, v) in tasks], label="time-domain runs",
                 progress=progress)
     outs = {i: [] for i in range(len(scored))}
     for (i, _), out in zip(tasks, done):
