@@ -47,23 +47,22 @@ class SynthesisFacts:
         return list(self.fact_lines)
 
 
-def _plain_controller(obj) -> dict:
+def _plain_controller(obj):
+    """The controller as it travels: a scheduled law as itself (it pickles by its plain
+    data), a fixed one as its StateSpace's plain data with its ``meta``."""
     from controllers.protocol import controller
     K = controller(obj)
     if K.scheduled:
-        return {"scheduled": True, "theta": list(K.theta), "vertices": [system_to_plain(v) for v in K.vertices],
-                "name": K.name, "outside": K.outside, "meta": dict(K.meta)}
-    return {"scheduled": False, "system": system_to_plain(K.system), "meta": dict(K.meta)}
+        return K
+    return {"system": system_to_plain(K.system), "meta": dict(K.meta)}
 
 
 def _controller(d):
     """The controller back: a scheduled law as such, a fixed one as its StateSpace with its
     ``meta`` attached (as :func:`controllers.load_controller` gives it), which every analysis
     takes."""
-    from controllers.scheduled import ScheduledController
-    if d["scheduled"]:
-        return ScheduledController(list(zip(d["theta"], [system_from_plain(v) for v in d["vertices"]])), name=d["name"],
-                                   outside=d["outside"], meta=d["meta"])
+    if not isinstance(d, dict):
+        return d
     K = system_from_plain(d["system"])
     K.meta = dict(d["meta"])
     return K
